@@ -1,0 +1,135 @@
+"""A safe grammar for numbers typed on the command line.
+
+The CLI never calls ``eval`` or ``sympify`` on user text.  Instead this module parses an
+arithmetic expression with Python's ``ast`` module and accepts only
+
+* numeric literals (``0.4``, ``1e-8``, ``3``),
+* the constants ``pi`` and ``e``,
+* ``+ - * / **`` and unary minus, parentheses,
+* the functions ``sqrt, sin, cos, tan, acos, asin, atan, exp, log``.
+
+Everything else (names, attributes, subscripts, calls to other functions, lambda, ...)
+raises :class:`ExpressionError`, a ``ValueError``.
+
+>>> parse_number("pi/3")
+1.0471975511965976
+>>> parse_exact("1/sqrt(2)")
+sqrt(2)/2
+>>> parse_number("__import__('os')")  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+numeric.parse.ExpressionError: unsupported syntax in "__import__('os')": only numbers, ...
+"""
+from __future__ import annotations
+
+import ast
+import math
+
+__all__ = ["ExpressionError", "parse_number", "parse_exact", "parse_list"]
+
+_FUNCS = ("sqrt", "sin", "cos", "tan", "acos", "asin", "atan", "exp", "log")
+_CONSTS = ("pi", "e")
+_MAX_LEN = 200
+
+
+class ExpressionError(ValueError):
+    """Raised for text that is not a number in the safe grammar."""
+
+
+def _fail(text, what="unsupported syntax"):
+    raise ExpressionError(
+        f"{what} in {text!r}: only numbers, pi, e, + - * / **, parentheses and "
+        f"{', '.join(_FUNCS)} are allowed"
+    )
+
+
+def _walk(node, text, lib):
+    """Evaluate a whitelisted AST node with the number library ``lib``."""
+    if isinstance(node, ast.Expression):
+        return _walk(node.body, text, lib)
+    if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+        return lib["num"](node.value, text)
+    if isinstance(node, ast.Name) and node.id in _CONSTS:
+        return lib[node.id]
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+        v = _walk(node.operand, text, lib)
+        return -v if isinstance(node.op, ast.USub) else v
+    if isinstance(node, ast.BinOp):
+        ops = {ast.Add: lambda p, q: p + q, ast.Sub: lambda p, q: p - q,
+               ast.Mult: lambda p, q: p * q, ast.Div: lambda p, q: p / q,
+               ast.Pow: lambda p, q: p ** q}
+        op = ops.get(type(node.op))
+        if op is None:
+            _fail(text)
+        left, right = _walk(node.left, text, lib), _walk(node.right, text, lib)
+        try:
+            return op(left, right)
+        except (ZeroDivisionError, OverflowError, ValueError) as exc:
+            raise ExpressionError(f"cannot evaluate {text!r}: {exc}") from None
+    if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+            and node.func.id in _FUNCS and len(node.args) == 1 and not node.keywords):
+        arg = _walk(node.args[0], text, lib)
+        try:
+            return lib[node.func.id](arg)
+        except (ValueError, OverflowError) as exc:
+            raise ExpressionError(f"cannot evaluate {text!r}: {exc}") from None
+    _fail(text)
+
+
+def _tree(text):
+    if not isinstance(text, str):
+        raise ExpressionError(f"expected text, got {type(text).__name__}")
+    text = text.strip()
+    if not text or len(text) > _MAX_LEN:
+        raise ExpressionError(f"expression must have 1 to {_MAX_LEN} characters, got {len(text)}")
+    try:
+        return ast.parse(text, mode="eval"), text
+    except SyntaxError:
+        _fail(text, "syntax error")
+
+
+def parse_exact(text):
+    """Parse ``text`` into an exact SymPy number (decimal literals become Rationals)."""
+    import sympy as sp
+
+    tree, text = _tree(text)
+
+    def num(v, _t):
+        return sp.Integer(v) if isinstance(v, int) else sp.Rational(repr(v))
+
+    lib = {"num": num, "pi": sp.pi, "e": sp.E, "sqrt": sp.sqrt, "sin": sp.sin, "cos": sp.cos,
+           "tan": sp.tan, "acos": sp.acos, "asin": sp.asin, "atan": sp.atan, "exp": sp.exp,
+           "log": sp.log}
+    value = _walk(tree, text, lib)
+    if not (value.is_real and value.is_finite):
+        raise ExpressionError(f"{text!r} is not a finite real number")
+    return value
+
+
+def parse_number(text, dps=None):
+    """Parse ``text`` to a float (``dps=None``) or to an mpmath number with ``dps`` digits.
+
+    With ``dps`` the expression is evaluated exactly first and then rounded once, so
+    ``parse_number("pi/3", 50)`` has 50 correct digits.
+    """
+    if dps is None:
+        tree, text = _tree(text)
+        lib = {"num": lambda v, _t: float(v), "pi": math.pi, "e": math.e}
+        lib.update({f: getattr(math, f) for f in _FUNCS})
+        value = _walk(tree, text, lib)
+        if isinstance(value, complex) or not math.isfinite(value):
+            raise ExpressionError(f"{text!r} is not a finite real number")
+        return float(value)
+    from .precision import result, to_ctx, working
+
+    exact = parse_exact(text)
+    with working(dps) as ctx:
+        return result(to_ctx(ctx, exact), dps)
+
+
+def parse_list(text, dps=None):
+    """Parse a comma-separated list of safe expressions, e.g. ``"-1, -0.5, pi/4"``."""
+    parts = [p for p in str(text).split(",") if p.strip()]
+    if not parts:
+        raise ExpressionError("expected at least one number")
+    return [parse_number(p, dps) for p in parts]
