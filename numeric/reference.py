@@ -17,13 +17,23 @@ d = |X2 F2|; alpha at F2, beta at X1, gamma at F1, delta at X2 (eq:supp-sp-cos-1
 eq:supp-sp-cos-2).
 
 All evaluation is in a private mpmath context (see :mod:`numeric.precision`); the global
-precision is untouched.
+precision is read, never assigned.  ``dps=None`` means "the caller's current
+``mpmath.mp.dps``": use that under ``mpmath.diff``, which raises the working precision and
+takes tiny steps -- a fixed ``dps`` would round the function values coarser than the step
+and destroy the difference quotient.
 """
 from __future__ import annotations
+
+import mpmath
 
 from .precision import result, to_ctx, working
 
 __all__ = ["slit_points", "reference_angles", "reference_gbar"]
+
+
+def _digits(dps):
+    """``None`` follows the caller's current precision (read, never assigned)."""
+    return mpmath.mp.dps if dps is None else dps
 
 
 def _extra_digits(ctx, K, lengths):
@@ -99,12 +109,13 @@ def _points(ctx, a, b, c, d, K, alpha):
     return F2, X1, F1, X2
 
 
-def slit_points(a, b, c, d, K, alpha, dps=40):
+def slit_points(a, b, c, d, K, alpha, dps=None):
     """The vertices (F2, X1, F1, X2) of the void at opening angle ``alpha``, at ``dps`` digits.
 
     For K > 0 the points are on the sphere of radius 1/sqrt(K); for K = 0 in the plane z = 0.
     Raises ``ValueError`` when no convex void exists at that angle.
     """
+    dps = _digits(dps)
     with working(dps) as ctx:
         vals = [to_ctx(ctx, v) for v in (a, b, c, d, K, alpha)]
         ctx.prec += int(3.33 * _extra_digits(ctx, vals[4], vals[:4]))
@@ -117,8 +128,9 @@ def slit_points(a, b, c, d, K, alpha, dps=40):
         return [result(list(p), dps) for p in pts]
 
 
-def reference_angles(a, b, c, d, K, alpha, dps=40):
+def reference_angles(a, b, c, d, K, alpha, dps=None):
     """(alpha, beta, gamma, delta) measured on the constructed void, at ``dps`` digits."""
+    dps = _digits(dps)
     with working(dps) as ctx:
         vals = [to_ctx(ctx, v) for v in (a, b, c, d, K, alpha)]
         ctx.prec += int(3.33 * _extra_digits(ctx, vals[4], vals[:4]))
@@ -128,8 +140,9 @@ def reference_angles(a, b, c, d, K, alpha, dps=40):
         return result(list(out), dps)
 
 
-def reference_gbar(a, b, c, d, K, x, dps=40):
+def reference_gbar(a, b, c, d, K, x, dps=None):
     """cos(beta) as a function of x = cos(alpha), measured on the constructed void."""
+    dps = _digits(dps)
     with working(dps) as ctx:
         xv = to_ctx(ctx, x)
         if not -1 <= xv <= 1:

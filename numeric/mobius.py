@@ -1,0 +1,105 @@
+r"""Closed-form loop function of Moebius slits a_i = c_i, b_i = d_i (SM Sec. III).
+
+eq:sp-gei-para: g_i^e(x) = ((P_i+Q_i) x + (P_i-Q_i)) / ((P_i+Q_i) + (P_i-Q_i) x),
+P_i = cos^2((a_i+b_i) sqrt K/2), Q_i = cos^2((a_i-b_i) sqrt K/2); these are Moebius maps
+with matrix [[P+Q, P-Q], [P-Q, P+Q]], so the loop (eq:sp-ge-para, eq:sp-para-loop) has the
+same form with P = prod P_i, Q = prod Q_i.
+
+Stable evaluation: P_i - Q_i = -sin(a_i sqrt K) sin(b_i sqrt K) = -K s_a s_b exactly (no
+cancellation as K -> 0), and P - Q = sum_i P_1..P_{i-1} (P_i - Q_i) Q_{i+1}..Q_4 (telescoping).
+The value is returned as -1 + 2 P (1+x)/den for x <= 0 and 1 - 2 Q (1-x)/den for x > 0,
+den = (P+Q) + (P-Q) x = P (1+x) + Q (1-x) (no cancellation, also as P -> 0), so it keeps
+relative accuracy of 1 + g near -1 and of 1 - g near +1.
+Compatible states: x = +-1 for K > 0 (P < Q); g = identity for K = 0.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .precision import check_dps, result, to_ctx, working
+from .slit import Slit, eval_exact
+
+__all__ = ["mobius_loop", "mobius_pq"]
+
+
+def _slits(pairs, K):
+    pairs = list(pairs)
+    if len(pairs) != 4:
+        raise ValueError(f"a 3x3 loop needs 4 (a_i, b_i) pairs, got {len(pairs)}")
+    out = []
+    for p in pairs:
+        try:
+            a, b = p
+        except (TypeError, ValueError):
+            raise ValueError(f"each pair must be (a_i, b_i), got {p!r}") from None
+        out.append(Slit(a, b, a, b, K=K))
+    return out
+
+
+def _pq(ctx, slits):
+    K = eval_exact(ctx, slits[0].K)
+    r = ctx.sqrt(K)
+    Ps, Qs, Ds = [], [], []
+    for s in slits:
+        a, b = eval_exact(ctx, s.a), eval_exact(ctx, s.b)
+        if K == 0:
+            Ps.append(ctx.one)
+            Qs.append(ctx.one)
+            Ds.append(ctx.zero)
+        else:
+            Ps.append(ctx.cos((a + b) * r / 2) ** 2)
+            Qs.append(ctx.cos((a - b) * r / 2) ** 2)
+            Ds.append(-ctx.sin(a * r) * ctx.sin(b * r))
+    P = Ps[0] * Ps[1] * Ps[2] * Ps[3]
+    Q = Qs[0] * Qs[1] * Qs[2] * Qs[3]
+    diff = ctx.zero
+    for i in range(4):
+        term = Ds[i]
+        for j in range(i):
+            term *= Ps[j]
+        for j in range(i + 1, 4):
+            term *= Qs[j]
+        diff += term
+    return P, Q, diff
+
+
+def mobius_pq(pairs, K, dps=None):
+    """(P, Q, P - Q) of eq:sp-para-loop for pairs [(a_1, b_1), ..., (a_4, b_4)]."""
+    check_dps(dps)
+    slits = _slits(pairs, K)
+    with working(17 if dps is None else dps) as ctx:
+        vals = _pq(ctx, slits)
+        if dps is None:
+            return tuple(float(v) for v in vals)
+        return result(vals, dps)
+
+
+def _eval(P, Q, D, x, t, s, lt):
+    # (P + Q) + (P - Q) x = P (1 + x) + Q (1 - x): a sum of non-negative terms
+    den = P * t + Q * s
+    return lt(x, -1 + 2 * P * t / den, 1 - 2 * Q * s / den)
+
+
+def mobius_loop(pairs, K, x, dps=None):
+    """g^e(x) (eq:sp-para-loop) for Moebius slits, x = cos(beta_1) in [-1, 1].
+
+    ``pairs`` = [(a_i, b_i)] (a_i = c_i, b_i = d_i); float64 (numpy arrays accepted) or
+    mpmath at ``dps`` digits.
+    """
+    check_dps(dps)
+    slits = _slits(pairs, K)
+    if dps is None:
+        with working(17) as ctx:
+            P, Q, D = (float(v) for v in _pq(ctx, slits))
+        xa = np.asarray(x, dtype=float)
+        if np.any(~np.isfinite(xa)) or np.any(xa < -1) or np.any(xa > 1):
+            raise ValueError("x = cos(beta_1) must lie in [-1, 1]")
+        out = _eval(P, Q, D, xa, 1.0 + xa, 1.0 - xa, lambda c, p, q: np.where(c <= 0, p, q))
+        return float(out) if out.ndim == 0 else out
+    with working(dps) as ctx:
+        P, Q, D = _pq(ctx, slits)
+        xv = to_ctx(ctx, x)
+        if not -1 <= xv <= 1:
+            raise ValueError(f"x = cos(beta_1) must lie in [-1, 1], got {x!r}")
+        return result(_eval(P, Q, D, xv, 1 + xv, 1 - xv, lambda c, p, q: p if c <= 0 else q),
+                      dps)

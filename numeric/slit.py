@@ -1,0 +1,598 @@
+r"""One slit of an SQK tessellation: the convex void F2 X1 F1 X2 (SM Sec. II, Fig. S2).
+
+Side lengths a = |F2 X1|, b = |X1 F1|, c = |F1 X2|, d = |X2 F2| on a sphere of Gaussian
+curvature K (K = 0: plane), a + b = c + d; opening angles alpha (at F2), beta (X1),
+gamma (F1), delta (X2).  The void has one degree of freedom; we parametrise it by
+x = cos(alpha) and evaluate
+
+* ``gbar(x)``        = cos(beta)                 (eq. sp-cos-1, eq:cb),
+* ``gbar_prime(x)``  = d cos(beta) / d cos(alpha) (eq:supp-sp-dg),
+* ``gbar_second(x)`` = second derivative          (eq:supp-sp-ddg),
+
+in float64 (``dps=None``, numpy arrays accepted) or in mpmath with ``dps`` correct digits.
+
+Stable closed form (derived here; checked against the 3D-vector reference)
+--------------------------------------------------------------------------
+The printed form sp-cos-1 (arccos of ratios with sin(e sqrt K) in the denominator) is 0/0 at
+the compact state alpha = 0 when a = d (kites) and loses digits near it for all slits.  We
+use instead, with ``s_t = sin(t sqrt K)/sqrt K`` (``= t`` at K = 0), ``u = 1 - cos(alpha)``,
+``v = 1 + cos(alpha)``::
+
+    w := 1 + cos(beta) = N0 * u / D(u),
+    N0   = s_d * s_{a+b}**2 / s_b,
+    D(u) = e0 + e1*u + sqrt(q(u)) = h0*v + h1*u + sqrt(q(u)),
+    e0 = s_a s_c + s_b s_d,   e1 = s_a s_d cos((a+b) sqrt K),
+    h0 = e0/2,                h1 = e0/2 + e1 = s_{a+b} s_{a+d}/2,
+    q(u) = p*v*(2m - p*u),    p = s_a s_d,  m = s_b s_c.
+
+(h1: at alpha = pi the triangle F2X1X2 is flat, e = a + d, and the cosine rule in X1F1X2
+gives 1 + cos(beta) = 2 sin(2L) sin(D)/(sin(B) sin(A+D)), i.e. D(2) = e0 + 2 e1 =
+s_{a+b} s_{a+d}.)  The h-form is evaluated: all its terms are >= 0 when
+a + d <= pi/sqrt(K), so D has no cancellation (Moebius: D = Q v + P u).
+
+Derivation.  Split beta by the diagonal X1X2 (length e, E = e sqrt K) into the angles of the
+triangles (A, D, E) and (B, C, E).  With sigma1 = (A+D)/2, sigma2 = (B+C)/2,
+delta_ = (A-D)/2 = (C-B)/2 (closure) and the half-angle formulas
+cos^2(theta/2) = sin s sin(s-r)/(sin p sin q), sin^2(theta/2) = sin(s-p) sin(s-q)/(sin p sin q),
+one gets cos(beta/2) = sqrt(P+ P-) [sqrt(p1+ p2+) - sqrt(p1- p2-)] / (sin E sqrt(sA sB)) with
+p1+- = sin(sigma1 +- E/2), p2+- = sin(sigma2 +- E/2), P+- = sin(E/2 +- delta_).  Since
+p1+ p2+ - p1- p2- = sin(sigma1+sigma2) sin E = sin(A+B) sin E the bracket is rationalised,
+sin E cancels, and with p1+ p1- = sA sD v/2 (cos^2(E/2) = cos^2 sigma1 + sA sD v/2),
+P+ P- = sA sD u/2 (sin^2(E/2) = sin^2 delta_ + sA sD u/2) and
+p2+ p2- = sB sC - sA sD u/2 the square of cos(beta/2) becomes the rational-plus-one-root
+expression above (the even part 2(sin s1 sin s2 cos^2(E/2) + cos s1 cos s2 sin^2(E/2)) is
+linear in u and equals e0 + e1 u).  Dividing numerator and denominator by K gives the
+K-scaled form, continuous at K = 0 and free of 1 - cos cancellation (K = 1e-30 is fine).
+
+Consequences:
+
+* feasible domain: q >= 0, i.e. ``u <= U = min(2, 2 m/p)``: alpha reaches pi (u = 2) or
+  gamma reaches pi (sin^2(gamma/2) = p u/(2m) = 1) first.  In x: ``[1 - U, 1]``.
+* compact-state limit (alpha -> 0, beta -> pi, the 0/0 of eq:supp-sp-dg): D(0) =
+  (sqrt(s_a s_c) + sqrt(s_b s_d))**2, hence
+  ``gbar'(1) = -(s_d/s_b) * s_{a+b}**2 / (sqrt(s_a s_c) + sqrt(s_b s_d))**2``
+  (at K = 0: -(d/b) (a+b)^2/(sqrt(ac)+sqrt(bd))^2; for a = c, b = d it is
+  -cos^2(l sqrt K)/cos^2((a-b) sqrt K/2) = -P/Q as eq:sp-gei-para requires).
+  The same ratio is the limit of sin(d)sin(beta)sin(delta)/(sin(b)sin(alpha)sin(gamma)).
+* derivatives: w' = N0 (D - u D')/D**2, w'' = N0 (-u D'' D - 2 D' (D - u D'))/D**3 with
+  D - u D' = e0 + (4 q_a - (q_a + 2 q_b) u)/(2 sqrt q) > 0, q = v (q_a - q_b u), q_a = 2pm,
+  q_b = p^2, and, rationalised (no cancellation for nearly parallelogram slits or small K),
+  D'' = -q_b (m-p)^2/(q sqrt q) <= 0, D' = -4 q_b ((m-p)^2 + K s_{a+b}^2 q) /
+  (2 sqrt q (2 e1 sqrt q - q')) <= 0 (for e1 >= 0; else e1 + q'/(2 sqrt q), both terms < 0),
+  m - p = -s_{a+b} s_{a-c}; so w'' is a sum of positive terms (convexity, SM Sec. III).
+  gbar' = -w'(u), gbar'' = w''(u).  All regular at u = 0; they diverge (+-inf is returned)
+  only at the domain end where q = 0 (alpha or gamma = pi).
+* half angles: sin^2(gamma/2) = p u/(2m), cos^2(beta/2) = w/2,
+  cos^2(delta/2) = (w/2) s_a s_b/(s_c s_d).
+
+Moebius slits (a = c, b = d) use eq:gei / eq:sp-gei-para instead: N0 = 2P, e0 = 2Q,
+e1 = P - Q = -K s_a s_b, h0 = Q, h1 = P, no root (P = cos^2(l sqrt K),
+Q = cos^2((a-b) sqrt K/2)).
+
+Accuracy.  The formulas have no cancellation on the domain except (i) ``q`` near its zero,
+where the function itself has a square-root branch point (error ~ eps/sqrt(U - u)), and
+(ii) ``1 - cos(beta)`` (angles only) when beta -> 0, which happens only for nearly-Moebius
+slits at alpha -> pi.  mpmath evaluation adds ``GUARD_DIGITS`` and rounds once.
+
+Input lengths and K are stored exactly (floats as their exact binary value, strings parsed
+by :func:`numeric.parse.parse_exact`, SymPy numbers kept symbolic and evaluated at each
+precision).  Closure a + b = c + d is checked exactly; a float slit that closes only up to
+a few ulps is *snapped*: d := a + b - c (exactly), ``slit.snapped`` is True.
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import mpmath
+import numpy as np
+from mpmath import libmp
+
+from .precision import GUARD_DIGITS, bits, check_dps, result, to_ctx, working
+
+__all__ = ["Slit", "SlitCoefficients", "exact_number", "eval_exact"]
+
+#: closure a+b-c-d of float input up to this many ulps of a+b is treated as rounding
+SNAP_ULPS = 8
+_SYMPY_ZERO = mpmath.mpf("1e-40")
+
+
+# --------------------------------------------------------------------------- exact input
+def exact_number(value, name="value"):
+    """Exact representation of a user number: ``(exact, inexact)``.
+
+    ``exact`` is a :class:`fractions.Fraction` (ints, floats, mpmath numbers, Fractions,
+    decimal strings) or a SymPy expression (pi/7, sqrt(2), strings such as ``"pi/7"``);
+    ``inexact`` is True for binary floating-point input (float, numpy float, mpf).
+    """
+    if isinstance(value, bool):
+        raise ValueError(f"{name} must be a real number, got {value!r}")
+    if isinstance(value, Fraction):
+        return value, False
+    if isinstance(value, int) or (isinstance(value, np.integer)):
+        return Fraction(int(value)), False
+    if isinstance(value, (float, np.floating)):
+        v = float(value)
+        if not math.isfinite(v):
+            raise ValueError(f"{name} must be finite, got {value!r}")
+        return Fraction(v), True
+    if hasattr(value, "_mpf_") and not hasattr(value, "is_Float"):
+        return _raw_fraction(value._mpf_, name, value), True
+    if isinstance(value, str):
+        from .parse import parse_exact
+
+        return exact_number(parse_exact(value), name)
+    try:
+        import sympy as sp
+    except ImportError:  # pragma: no cover
+        sp = None
+    if sp is not None and isinstance(value, sp.Basic):
+        if not (value.is_real and value.is_finite):
+            if value.is_real is False or value.is_finite is False:
+                raise ValueError(f"{name} must be a finite real number, got {value!r}")
+            # undecidable symbolically: decide numerically
+            val = value.evalf(30)
+            if not val.is_real:
+                raise ValueError(f"{name} must be a finite real number, got {value!r}")
+        if value.is_Rational:
+            return Fraction(int(value.p), int(value.q)), False
+        if value.is_Float:
+            return _raw_fraction(value._mpf_, name, value), True
+        if value.free_symbols:
+            raise ValueError(f"{name} must be a number, got the expression {value!r}")
+        return value, False
+    raise ValueError(f"{name} must be a real number (int, float, str, mpmath or SymPy), "
+                     f"got {type(value).__name__}")
+
+
+def _raw_fraction(raw, name, value):
+    """Exact rational value of a raw mpmath tuple (sign, man, exp, bc)."""
+    if raw in (libmp.finf, libmp.fninf, libmp.fnan):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    sign, man, exp, _bc = raw
+    man = -int(man) if sign else int(man)
+    return Fraction(man * 2 ** exp) if exp >= 0 else Fraction(man, 2 ** (-exp))
+
+
+def eval_exact(ctx, value):
+    """Evaluate an exact number (Fraction or SymPy) in the mpmath context ``ctx``."""
+    if isinstance(value, Fraction):
+        if value.denominator == 1:
+            return ctx.mpf(value.numerator)
+        return ctx.mpf(value.numerator) / value.denominator
+    return to_ctx(ctx, value)
+
+
+def _exact_add(*terms):
+    """Sum of exact numbers with signs: terms = ((+1|-1, value), ...)."""
+    if all(isinstance(v, Fraction) for _s, v in terms):
+        return sum((s * v for s, v in terms), Fraction(0))
+    import sympy as sp
+
+    tot = sp.Integer(0)
+    for s, v in terms:
+        tot += s * (sp.Rational(v.numerator, v.denominator) if isinstance(v, Fraction) else v)
+    return sp.nsimplify(tot) if tot.is_Rational else tot
+
+
+def _num(value, dps=60):
+    with working(dps) as ctx:
+        return result(eval_exact(ctx, value), dps)
+
+
+# --------------------------------------------------------------------------- coefficients
+class SlitCoefficients:
+    """Numbers that define w(u) = 1 + cos(beta) for one slit at one precision.
+
+    ``mobius``: D(u) = h0 v + h1 u (no root); else D(u) = h0 v + h1 u + sqrt(v (qa - qb u))
+    (v = 2 - u, e0 = 2 h0, e1 = h1 - h0 used by the derivatives).
+    ``U``: upper end of the feasible u = 1 - cos(alpha).  ``pm`` = (p, m, s_a s_b/(s_c s_d)).
+    Values are floats (dps None) or mpf of the context they were built in.
+    """
+
+    __slots__ = ("N0", "e0", "e1", "qa", "qb", "U", "mobius", "p", "m", "ratio_bd",
+                 "two_m", "Uq", "Uq_lo", "Uq1", "Uq1_lo", "h0", "h1", "mp2",
+                 "cs2")
+
+    def __init__(self, **kw):
+        for k, v in kw.items():
+            setattr(self, k, v)
+
+
+def _mpf_raw(x):
+    return x._mpf_
+
+
+# --------------------------------------------------------------------------- Slit
+class Slit:
+    """A slit (convex void) with sides a, b, c, d on curvature K >= 0 (SM Sec. II).
+
+    Validation on construction (``ValueError`` naming the condition and the allowed range):
+    K >= 0; every side > 0; a + b = c + d (closure; float input within ``SNAP_ULPS`` ulps is
+    snapped, d := a + b - c); a + b < pi/sqrt(K) (a convex spherical quadrilateral has
+    perimeter 2(a+b) < 2 pi/sqrt(K); this implies every side < pi/sqrt(K)).
+
+    >>> s = Slit(0.5, 0.4, 0.45, 0.45)
+    >>> round(float(s.gbar(1.0)), 12)          # compact state: beta = pi
+    -1.0
+    >>> s.is_mobius, Slit(0.5, 0.3, 0.5, 0.3).is_mobius
+    (False, True)
+    """
+
+    def __init__(self, a, b, c, d, K=1):
+        vals = []
+        inexact = False
+        for name, v in zip("abcd", (a, b, c, d)):
+            ex, flo = exact_number(v, name)
+            vals.append(ex)
+            inexact |= flo
+        Kx, Kflo = exact_number(K, "K")
+        inexact_any = inexact or Kflo
+        if _num(Kx, 30) < 0:
+            raise ValueError(f"curvature K must be >= 0 (sphere K > 0 or plane K = 0), got {K!r}")
+        for name, v in zip("abcd", vals):
+            if _num(v, 30) <= 0:
+                raise ValueError(f"side {name} must be a positive length, got {v}")
+        a_, b_, c_, d_ = vals
+        self.snapped = False
+        diff = _exact_add((1, a_), (1, b_), (-1, c_), (-1, d_))
+        if diff != 0:
+            dnum = _num(diff, 60)
+            scale = _num(_exact_add((1, a_), (1, b_)), 60)
+            if isinstance(diff, Fraction):
+                tol = SNAP_ULPS * 2.0 ** -52 * scale if inexact else 0
+            else:
+                tol = max(SNAP_ULPS * 2.0 ** -52 * scale if inexact else 0,
+                          _SYMPY_ZERO * scale)
+            if abs(dnum) <= tol:
+                d_ = _exact_add((1, a_), (1, b_), (-1, c_))
+                self.snapped = True
+                if _num(d_, 30) <= 0:
+                    raise ValueError("side d must be a positive length")
+            else:
+                raise ValueError(
+                    "closure a + b = c + d violated (a slit is one geodesic cut at the compact "
+                    f"state): a + b - c - d = {mpmath.nstr(dnum, 6)}; allowed: 0 (float input "
+                    f"within {SNAP_ULPS} ulps is snapped)")
+        self.a, self.b, self.c, self.d, self.K = a_, b_, c_, d_, Kx
+        self.inexact = inexact_any
+        self.planar = (Kx == 0)
+        if not self.planar:
+            with working(40) as ctx:
+                Kv = eval_exact(ctx, Kx)
+                lim = ctx.pi / ctx.sqrt(Kv)
+                per = eval_exact(ctx, a_) + eval_exact(ctx, b_)
+                if not per < lim * (1 - ctx.mpf("1e-35")):
+                    raise ValueError(
+                        f"a + b = {mpmath.nstr(per, 8)} must be < pi/sqrt(K) = "
+                        f"{mpmath.nstr(lim, 8)} (a convex spherical quadrilateral has perimeter "
+                        "2(a+b) < 2 pi/sqrt(K)); allowed side lengths: 0 < a, b, c, d, "
+                        "a + b = c + d < pi/sqrt(K)")
+        self.is_mobius = (a_ == c_ and b_ == d_)
+        self._a_minus_c = _exact_add((1, a_), (-1, c_))
+        self._force_general = False
+        self._cache = {}
+
+    # ----------------------------------------------------------------- representation
+    def __repr__(self):
+        def fmt(v):
+            return str(v) if not isinstance(v, Fraction) else (
+                repr(float(v)) if v.denominator & (v.denominator - 1) == 0 and v.denominator > 1
+                else str(v))
+        return "Slit(" + ", ".join(fmt(v) for v in (self.a, self.b, self.c, self.d)) + \
+               f", K={fmt(self.K)})"
+
+    @property
+    def lengths(self):
+        """Exact (a, b, c, d)."""
+        return (self.a, self.b, self.c, self.d)
+
+    def values(self, dps=None):
+        """(a, b, c, d, K) as floats (dps None) or mpf rounded once to ``dps`` digits."""
+        check_dps(dps)
+        if dps is None:
+            with working(17) as ctx:
+                return tuple(float(eval_exact(ctx, v)) for v in self.lengths + (self.K,))
+        with working(dps) as ctx:
+            return tuple(result(eval_exact(ctx, v), dps) for v in self.lengths + (self.K,))
+
+    # ----------------------------------------------------------------- coefficients
+    def _mp_coeffs(self, ctx):
+        """Coefficients in ``ctx`` (mpf of ctx)."""
+        a, b, c, d = (eval_exact(ctx, v) for v in self.lengths)
+        K = eval_exact(ctx, self.K)
+        if self.planar:
+            def s(t):
+                return t
+            cos2l = ctx.one
+            r = ctx.zero
+        else:
+            r = ctx.sqrt(K)
+
+            def s(t):
+                return ctx.sin(t * r) / r
+            cos2l = ctx.cos((a + b) * r)
+        sa, sb, sc, sd = s(a), s(b), s(c), s(d)
+        p, m = sa * sd, sb * sc
+        ratio_bd = (sa * sb) / (sc * sd)
+        if self.is_mobius and not self._force_general:
+            if self.planar:
+                P = Q = ctx.one
+            else:
+                P = ctx.cos((a + b) * r / 2) ** 2
+                Q = ctx.cos((a - b) * r / 2) ** 2
+            return dict(N0=2 * P, e0=2 * Q, e1=-K * sa * sb, h0=Q, h1=P, qa=ctx.zero, qb=ctx.zero,
+                        mp2=ctx.zero, cs2=ctx.zero,
+                        U=ctx.mpf(2), mobius=True, p=p, m=m, ratio_bd=ratio_bd, two_m=2 * m,
+                        Uq=ctx.mpf(2), Uq_lo=ctx.zero, Uq1=ctx.one, Uq1_lo=ctx.zero)
+        s2l = s(a + b)
+        U = ctx.mpf(2) if m >= p else 2 * m / p
+        e0 = sa * sc + sb * sd
+        # m - p = s_b s_c - s_a s_d = -s_{a+b} s_{a-c} (product form: no cancellation for
+        # nearly parallelogram slits; a - c is taken exactly)
+        m_p = -s2l * s(eval_exact(ctx, self._a_minus_c))
+        return dict(N0=sd * s2l ** 2 / sb, e0=e0, e1=p * cos2l, h0=e0 / 2, h1=s2l * s(a + d) / 2,
+                    mp2=m_p * m_p, cs2=K * s2l * s2l,
+                    qa=2 * p * m, qb=p * p, U=U, mobius=False, p=p, m=m, ratio_bd=ratio_bd,
+                    two_m=2 * m, Uq=2 * m / p, Uq_lo=ctx.zero,
+                    Uq1=2 * m / p - 1, Uq1_lo=ctx.zero)
+
+    def coefficients(self, dps=None, ctx=None):
+        """:class:`SlitCoefficients` at ``dps`` (floats for None).  With ``ctx`` (an mpmath
+        context from :func:`numeric.precision.working`) values are mpf of that context."""
+        if ctx is not None:
+            okey = ("obj", id(ctx), ctx.prec, self._force_general)
+            hit = self._cache.get(okey)
+            if hit is not None and hit[0] is ctx:
+                return hit[1]
+        key = ("f", self._force_general) if ctx is None and dps is None else \
+              ("m", ctx.prec if ctx is not None else bits(dps + GUARD_DIGITS),
+               self._force_general)
+        raw = self._cache.get(key)
+        if raw is None:
+            if key[0] == "f":
+                with working(17) as c2:
+                    cf = self._mp_coeffs(c2)
+                raw = {k: (v if isinstance(v, bool) else float(v)) for k, v in cf.items()}
+                # Uq = qa/qb (the zero of q at gamma = pi) as a double-double, so that
+                # qa - qb u = qb ((Uq - u) + Uq_lo) keeps relative accuracy near it
+                raw["Uq_lo"] = float(cf["Uq"] - raw["Uq"])
+                # and Uq - 1, for Uq - u = (Uq - 1) + x at the slit level (x = cos alpha)
+                raw["Uq1"] = float(cf["Uq"] - 1)
+                raw["Uq1_lo"] = float(cf["Uq"] - 1 - raw["Uq1"])
+            else:
+                if ctx is not None:
+                    cf = self._mp_coeffs(ctx)
+                else:
+                    with working(dps) as c2:
+                        cf = self._mp_coeffs(c2)
+                raw = {k: (v if isinstance(v, bool) else v._mpf_) for k, v in cf.items()}
+            self._cache[key] = raw
+        if key[0] == "f":
+            return SlitCoefficients(**raw)
+        if ctx is None:
+            return SlitCoefficients(**{k: (v if isinstance(v, bool) else mpmath.mp.make_mpf(v))
+                                       for k, v in raw.items()})
+        mk = ctx.make_mpf
+        obj = SlitCoefficients(**{k: (v if isinstance(v, bool) else mk(v))
+                                  for k, v in raw.items()})
+        # objects bound to this (thread-local, pooled) context; the context is kept alive
+        # by the entry, so its id cannot be reused while cached
+        if len(self._cache) > 256:
+            self._cache.clear()
+        self._cache[okey] = (ctx, obj)
+        return obj
+
+    # ----------------------------------------------------------------- core in u
+    # D(u) = h0 v + h1 u + sqrt(q), v = 2 - u: h0 = e0/2 > 0 and h1 = s_{a+b} s_{a+d}/2
+    # (= e0/2 + e1, an identity) are >= 0 whenever a + d <= pi/sqrt(K), so D is then a sum
+    # of non-negative terms (Moebius: D = Q v + P u, no cancellation as P -> 0).
+    @staticmethod
+    def _w_float(cf, u, v=None, dU=None):
+        """w = 1 + cos(beta) for u = 1 - cos(alpha) (float / numpy)."""
+        if v is None:
+            v = 2.0 - u
+        if cf.mobius:
+            return cf.N0 * u / (cf.h0 * v + cf.h1 * u)
+        if dU is None:
+            dU = (cf.Uq - u) + cf.Uq_lo
+        q = np.maximum(v * (cf.qb * dU), 0.0)
+        return cf.N0 * u / (cf.h0 * v + cf.h1 * u + np.sqrt(q))
+
+    @staticmethod
+    def _w_mp(ctx, cf, u, v=None, dU=None):
+        if v is None:
+            v = 2 - u
+        if cf.mobius:
+            return cf.N0 * u / (cf.h0 * v + cf.h1 * u)
+        q = v * (cf.qb * (cf.Uq - u))
+        if q < 0:
+            q = ctx.zero
+        return cf.N0 * u / (cf.h0 * v + cf.h1 * u + ctx.sqrt(q))
+
+    @staticmethod
+    def _jet_float(cf, u, v=None, order=2, dU=None):
+        """(w, w', w'') at u (float/numpy); +inf derivatives where q = 0."""
+        if v is None:
+            v = 2.0 - u
+        if cf.mobius:
+            D = cf.h0 * v + cf.h1 * u
+            w = cf.N0 * u / D
+            w1 = cf.N0 * cf.e0 / (D * D)
+            w2 = -2.0 * cf.e1 * w1 / D
+            return w, w1, w2
+        if dU is None:
+            dU = (cf.Uq - u) + cf.Uq_lo
+        lin = cf.qb * dU
+        q = np.maximum(v * lin, 0.0)
+        sq = np.sqrt(q)
+        D = cf.h0 * v + cf.h1 * u + sq
+        w = cf.N0 * u / D
+        with np.errstate(divide="ignore", invalid="ignore"):
+            G = cf.e0 + (4.0 * cf.qa - (cf.qa + 2.0 * cf.qb) * u) / (2.0 * sq)
+            w1 = cf.N0 * G / (D * D)
+            if order < 2:
+                w1 = np.where(sq == 0, np.inf, w1) if np.ndim(w1) else (
+                    math.inf if sq == 0 else w1)
+                return w, w1, None
+            X = lin + cf.qb * v  # = -q'
+            if cf.e1 >= 0:
+                # D' = e1 - X/(2 sqrt q) rationalised: 4 e1^2 q - X^2 = -4 qb ((m-p)^2 +
+                # K s_{a+b}^2 q), so D' < 0 without cancellation
+                Dp = -4.0 * cf.qb * (cf.mp2 + cf.cs2 * q) / (2.0 * sq * (2.0 * cf.e1 * sq + X))
+            else:
+                Dp = cf.e1 - X / (2.0 * sq)
+            # D'' = (4 q qb - q'^2)/(4 q^1.5) = -qb (m-p)^2/(q sqrt q) < 0
+            Dpp = -cf.qb * cf.mp2 / (q * sq)
+            w2 = cf.N0 * (-u * Dpp * D - 2.0 * Dp * G) / (D * D * D)
+        w1 = np.where(sq == 0, np.inf, w1) if np.ndim(w1) else (math.inf if sq == 0 else w1)
+        w2 = np.where(sq == 0, np.inf, w2) if np.ndim(w2) else (math.inf if sq == 0 else w2)
+        return w, w1, w2
+
+    @staticmethod
+    def _jet_mp(ctx, cf, u, v=None, order=2, dU=None):
+        if v is None:
+            v = 2 - u
+        if cf.mobius:
+            D = cf.h0 * v + cf.h1 * u
+            w = cf.N0 * u / D
+            w1 = cf.N0 * cf.e0 / (D * D)
+            w2 = -2 * cf.e1 * w1 / D
+            return w, w1, w2
+        lin = cf.qb * (cf.Uq - u)
+        q = v * lin
+        if q <= 0:
+            D = cf.h0 * v + cf.h1 * u
+            return cf.N0 * u / D, ctx.inf, ctx.inf
+        sq = ctx.sqrt(q)
+        D = cf.h0 * v + cf.h1 * u + sq
+        w = cf.N0 * u / D
+        G = cf.e0 + (4 * cf.qa - (cf.qa + 2 * cf.qb) * u) / (2 * sq)
+        w1 = cf.N0 * G / (D * D)
+        if order < 2:
+            return w, w1, None
+        X = lin + cf.qb * v
+        if cf.e1 >= 0:
+            Dp = -4 * cf.qb * (cf.mp2 + cf.cs2 * q) / (2 * sq * (2 * cf.e1 * sq + X))
+        else:
+            Dp = cf.e1 - X / (2 * sq)
+        Dpp = -cf.qb * cf.mp2 / (q * sq)
+        w2 = cf.N0 * (-u * Dpp * D - 2 * Dp * G) / (D * D * D)
+        return w, w1, w2
+
+    # ----------------------------------------------------------------- domain
+    def domain(self, dps=None):
+        """Feasible x = cos(alpha): the closed interval ``(x_min, 1)``.
+
+        x_min = 1 - U, U = min(2, 2 s_b s_c/(s_a s_d)): at x_min alpha = pi (U = 2) or
+        gamma = pi; at x = 1 the void is compact (alpha = gamma = 0, beta = delta = pi).
+        """
+        check_dps(dps)
+        if dps is None:
+            cf = self.coefficients(None)
+            return (1.0 - cf.U, 1.0)
+        with working(dps) as ctx:
+            cf = self.coefficients(ctx=ctx)
+            return (result(1 - cf.U, dps), result(ctx.one, dps))
+
+    def slope_at_compact(self, dps=None):
+        """gbar'(1) = -(s_d/s_b) s_{a+b}^2/(sqrt(s_a s_c) + sqrt(s_b s_d))^2 (compact limit)."""
+        return self.gbar_prime(1, dps)
+
+    def _u_float(self, x):
+        x = np.asarray(x, dtype=float)
+        if not np.all(np.isfinite(x)):
+            raise ValueError("x = cos(alpha) must be finite")
+        cf = self.coefficients(None)
+        lo = 1.0 - cf.U
+        tol = 4 * np.finfo(float).eps
+        if np.any(x > 1.0) or np.any(x < lo - tol * (1 + abs(lo))):
+            bad = x[(x > 1.0) | (x < lo - tol * (1 + abs(lo)))].ravel()[0]
+            raise ValueError(f"x = cos(alpha) = {bad!r} outside the feasible domain "
+                             f"[{lo!r}, 1] of {self!r} (no convex void there)")
+        x = np.maximum(x, lo)
+        u, v = 1.0 - x, 1.0 + x
+        dU = (cf.Uq1 + x) + cf.Uq1_lo  # = Uq - u without the rounding of 1 - x
+        if u.ndim == 0:
+            return cf, float(u), float(v), float(dU)
+        return cf, u, v, dU
+
+    def _u_mp(self, ctx, x, dps):
+        xv = to_ctx(ctx, x) if not isinstance(x, Fraction) else eval_exact(ctx, x)
+        if not ctx.isfinite(xv):
+            raise ValueError("x = cos(alpha) must be finite")
+        cf = self.coefficients(ctx=ctx)
+        lo = 1 - cf.U
+        tol = ctx.mpf(10) ** (-dps) * 4
+        if isinstance(x, (float, np.floating)):
+            tol = max(tol, ctx.mpf(2) ** -51)
+        if xv > 1 or xv < lo - tol * (1 + abs(lo)):
+            raise ValueError(f"x = cos(alpha) = {mpmath.nstr(xv, 12)} outside the feasible "
+                             f"domain [{mpmath.nstr(lo, 12)}, 1] of {self!r}")
+        if xv < lo:
+            xv = lo
+        return cf, 1 - xv, 1 + xv
+
+    # ----------------------------------------------------------------- public values
+    def gbar(self, x, dps=None):
+        """cos(beta) at x = cos(alpha) (eq. sp-cos-1 in the stable form of the module doc)."""
+        check_dps(dps)
+        if dps is None:
+            cf, u, v, dU = self._u_float(x)
+            return self._w_float(cf, u, v, dU) - 1.0
+        with working(dps) as ctx:
+            cf, u, v = self._u_mp(ctx, x, dps)
+            return result(self._w_mp(ctx, cf, u, v) - 1, dps)
+
+    def gbar_prime(self, x, dps=None):
+        """d cos(beta)/d cos(alpha) (eq:supp-sp-dg; negative; -inf at a q = 0 end)."""
+        check_dps(dps)
+        if dps is None:
+            cf, u, v, dU = self._u_float(x)
+            return -self._jet_float(cf, u, v, order=1, dU=dU)[1]
+        with working(dps) as ctx:
+            cf, u, v = self._u_mp(ctx, x, dps)
+            return result(-self._jet_mp(ctx, cf, u, v, order=1)[1], dps)
+
+    def gbar_second(self, x, dps=None):
+        """d^2 cos(beta)/d cos(alpha)^2 (eq:supp-sp-ddg; > 0 for non-parallelograms)."""
+        check_dps(dps)
+        if dps is None:
+            cf, u, v, dU = self._u_float(x)
+            return self._jet_float(cf, u, v, order=2, dU=dU)[2]
+        with working(dps) as ctx:
+            cf, u, v = self._u_mp(ctx, x, dps)
+            return result(self._jet_mp(ctx, cf, u, v, order=2)[2], dps)
+
+    def angles(self, x, dps=None):
+        """(alpha, beta, gamma, delta) at x = cos(alpha), each in [0, pi].
+
+        Half-angle forms with atan2 (full relative accuracy near 0 and pi):
+        alpha = 2 atan2(sqrt u, sqrt v), gamma = 2 atan2(sqrt(p u), sqrt(2m - p u)),
+        beta = 2 atan2(sqrt(2 - w), sqrt w), delta from cos^2(delta/2) = (w/2) s_a s_b/(s_c s_d).
+        """
+        check_dps(dps)
+        if dps is None:
+            cf, u, v, dU = self._u_float(x)
+            w = self._w_float(cf, u, v, dU)
+            cb2 = w / 2.0
+            cd2 = np.minimum(cb2 * cf.ratio_bd, 1.0)
+            gam_s = np.maximum(cf.two_m - cf.p * u, 0.0)
+            al = 2.0 * np.arctan2(np.sqrt(u), np.sqrt(v))
+            be = 2.0 * np.arctan2(np.sqrt(np.maximum(1.0 - cb2, 0.0)), np.sqrt(cb2))
+            ga = 2.0 * np.arctan2(np.sqrt(cf.p * u), np.sqrt(gam_s))
+            de = 2.0 * np.arctan2(np.sqrt(1.0 - cd2), np.sqrt(cd2))
+            if np.ndim(al) == 0:
+                return tuple(float(t) for t in (al, be, ga, de))
+            return (al, be, ga, de)
+        with working(dps) as ctx:
+            cf, u, v = self._u_mp(ctx, x, dps)
+            w = self._w_mp(ctx, cf, u, v)
+            cb2 = w / 2
+            cd2 = min(cb2 * cf.ratio_bd, ctx.one)
+            gam_s = max(cf.two_m - cf.p * u, ctx.zero)
+            al = 2 * ctx.atan2(ctx.sqrt(u), ctx.sqrt(v))
+            be = 2 * ctx.atan2(ctx.sqrt(max(1 - cb2, ctx.zero)), ctx.sqrt(cb2))
+            ga = 2 * ctx.atan2(ctx.sqrt(cf.p * u), ctx.sqrt(gam_s))
+            de = 2 * ctx.atan2(ctx.sqrt(1 - cd2), ctx.sqrt(cd2))
+            return result((al, be, ga, de), dps)
