@@ -5,7 +5,7 @@
 * ``task="pattern solve"``: :meth:`Tessellation.square` (sparse Newton with the analytic
   Jacobian) at n x n = 3, 6, 12, 25, 50 (quick: 3, 6, 12), side 1.0, K = 1, cut ratios
   0.4 / 0.42 (non-parallelogram slits); ``unknowns`` = 4 (n-1)^2 coordinates.
-* ``task="dense baseline"`` (n <= 12): the same equations from the same start (the K = 0
+* ``task="dense baseline"`` (n <= 12; quick: n <= 6): the same equations from the same start (the K = 0
   solution) solved by ``scipy.optimize.least_squares`` with a dense 2-point finite-difference
   Jacobian; ``speedup`` = baseline time / sparse time.
 * ``task="compatible states"``: :meth:`Tessellation.compatible_states` on the pattern (it
@@ -84,7 +84,7 @@ def rows(quick: bool = False) -> list[dict]:
         out.append(dict(task="pattern solve", M=n, N=n, unknowns=unknowns, seconds=t_solve,
                         residual=float(tess.residual)))
         solve.append((unknowns, t_solve))
-        if n <= 12:
+        if n <= (6 if quick else 12):
             t_dense, r_dense = _dense_baseline(tess)
             out.append(dict(task="dense baseline", M=n, N=n, unknowns=unknowns,
                             seconds=t_dense, residual=r_dense, speedup=t_dense / t_solve))

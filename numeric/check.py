@@ -3,7 +3,7 @@
 For each formula of the paper the command evaluates, at ``--samples`` random slits or loops
 (corners included: K = 0 and K -> 0, K near its bound (a+b) sqrt(K) -> pi, thin and
 nearly compact voids, nearly coincident foci, very short and long sides, kites, Moebius
-slits; see ``tests/strategies.py``),
+slits; see :mod:`numeric.samples`),
 
 (i)   ``sym``: the SymPy closed form of :mod:`sqk_symbolic` compiled to mpmath and evaluated
       in a private context with generous guard digits (plus the cancellation it incurs at
@@ -21,8 +21,18 @@ than ``dps - 5`` digits (``--min-digits``).  Formulas whose module is not presen
 "not available" row.
 
 Closed-form limits at the compact states (``x = 1`` for one slit, ``x = -1`` for a loop)
-are 0/0 in the printed formulas; there ``sym`` is the closed form evaluated at
-``x = 1 - 10**-(dps + 12)`` (analytic there, so this is the limit to ``dps + 12`` digits).
+are 0/0 in the printed formulas; there ``sym`` is the exact limit returned by
+:mod:`sqk_symbolic.loop` for exact input (the binary floats as rationals), evaluated by SymPy
+``evalf``; the loop slope uses ``g'(-1) = prod(-gbar_i'(1))``.
+
+A second group of rows evaluates the paper's *printed* formulas in the angles (the
+transcription ``sqk_symbolic.slit.PRINTED``: eq:supp-sp-dAlpha-dGamma, eq:supp-sp-dBeta-dDelta,
+eq:supp-sp-dBeta-dAlpha, eq:supp-sp-dg, eq:sp-dfi, eq:kgbar with eq:supp-sp-ddg,
+eq:supp-sp-id with eq:supp-tanSalpha2, eq:supp-sp-id-2 with eq:supp-sp-dS_alpha/-gamma) at the
+angles *measured* on the reference void, against ``mpmath.diff`` of the measured angles.
+
+At K = 0 the spherical closed forms (scaled lengths) are 0/0: those samples are counted in
+the ``skip`` column (the numeric layer and the reference are still compared there).
 
 Usage: ``sqk check [--dps N] [--samples M] [--seed S] [--json FILE] [--min-digits D]``.
 """
@@ -46,18 +56,12 @@ __all__ = ["main", "run_checks", "Row", "compile_expr", "FORMULAS"]
 
 
 # ----------------------------------------------------------------------------------------
-# Samples (the generators live with the tests; sqk check uses the same corner coverage)
+# Samples (numeric.samples: the same corner coverage as the hypothesis tests)
 # ----------------------------------------------------------------------------------------
 
 def _strategies():
-    try:
-        return importlib.import_module("tests.strategies")
-    except ImportError:
-        import os
-        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-        if root not in sys.path:
-            sys.path.insert(0, root)
-        return importlib.import_module("tests.strategies")
+    """The seeded sample generators of :mod:`numeric.samples` (no hypothesis needed)."""
+    return importlib.import_module("numeric.samples")
 
 
 # ----------------------------------------------------------------------------------------
@@ -199,7 +203,7 @@ def _loop_width(slits):
 
 @functools.lru_cache(maxsize=4096)
 def _x_lo(slit):
-    """Lower end of the slit's feasible cos(alpha) (tests/strategies.x_range, 40 digits)."""
+    """Lower end of the slit's feasible cos(alpha) (numeric.samples.x_range, 40 digits)."""
     return _strategies().x_range(slit, dps=60)[0]
 
 
@@ -568,7 +572,8 @@ def _loop_row(label, what, n, lpoints, dps, compact):
         row.samples += 1
         _compare(row, vals, floor, tag)
     if n and sym_ok:
-        row.notes.append("sym: chain rule of sqk_symbolic gbar', gbar''")
+        row.notes.append("sym: exact limits prod(-gbar_i'(1))" if compact else
+                         "sym: chain rule of sqk_symbolic gbar', gbar'' (eq:supp-sp-dgi, -ddgi)")
     return row
 
 
@@ -600,10 +605,45 @@ def _mobius_row(mpoints, dps):
     return row
 
 
+@functools.lru_cache(maxsize=None)
+def _sym_mobius_map():
+    import sympy as sp
+    mod = importlib.import_module("sqk_symbolic.mobius")
+    a, b, K = sp.symbols("a b K", positive=True)
+    x = sp.Symbol("x", real=True)
+    return compile_expr(mod.mobius_map(a, b, K, x), (a, b, K, x))
+
+
+def _mobius_slit_row(mpoints, dps):
+    """eq:gei / eq:sp-gei-para: one Moebius slit maps cos(beta_{i+1}) = y to
+    g^e_i(y) = gbar(-y) (eq:supp-sp-gi) -- sym: sqk_symbolic.mobius.mobius_map."""
+    row = Row("eq:sp-gei-para", "one Moebius slit g^e_i(y) = gbar(-y; a, b, a, b)")
+    sym_ok, sym_why = _available("sqk_symbolic.mobius", "mobius_map")
+    num_ok, num_why = _available("numeric.slit", "Slit")
+    if not (sym_ok or num_ok):
+        row.available, row.unavailable_reason = False, f"{sym_why}; {num_why}"
+        return row
+    for p in mpoints:
+        for i, s in enumerate(p.loop.slits):
+            y = p.x if i == 0 else -p.x * 0.5  # two feasible inputs per loop (|y| <= 1)
+            tag = f"{p.tag}/slit{i + 1}/y={y:.3g}"
+            vals = {"ref": _attempt(row, lambda: ref_slit(s, -y, 0, dps), tag, "ref")}
+            if sym_ok:
+                vals["sym"] = _sym_attempt(row, lambda: _eval_sym(
+                    _sym_mobius_map(), dps, (s.a, s.b, s.K), y, s.K, s.sides, 2), tag, s.K)
+            if num_ok:
+                vals["num"] = _attempt(row, lambda: _num_slit(s).gbar(-y, dps=dps), tag, "num")
+            row.samples += 1
+            _compare(row, vals, 1, tag)
+            if i == 1:
+                break
+    return row
+
+
 def _roots_row(loops, dps):
     """Compatible states (roots of eq:sp-comp) from Loop.compatible_states: -1 is a root,
     at most two roots (Theorem 1), a second root exactly when the independent criterion
-    (g'(-1) < 1 and g(c_r) >= c_r, cosine-rule chain of tests/strategies) says so, and the
+    (g'(-1) < 1 and g(c_r) >= c_r, cosine-rule chain of numeric.samples) says so, and the
     reference loop function maps each root to itself."""
     row = Row("eq:sp-comp", "Loop.compatible_states: g(x*) = x*")
     ok, why = _available("numeric.loop", "Loop")
@@ -844,8 +884,17 @@ FORMULAS = [
     ("eq:supp-sp-dgi", "loop derivative g' = prod g_i'"),
     ("eq:supp-sp-ddgi", "loop second derivative g''"),
     ("limit g'(-1)", "compact state x = -1: loop g'"),
+    ("eq:sp-gei-para", "one Moebius slit g^e_i(y) = gbar(-y; a, b, a, b)"),
     ("eq:sp-para-loop", "Moebius loop g^e (a=c, b=d)"),
     ("eq:sp-comp", "Loop.compatible_states: g(x*) = x*"),
+    ("eq:supp-sp-dAlpha-dGamma", "d gamma/d alpha (printed, measured void)"),
+    ("eq:supp-sp-dBeta-dDelta", "d delta/d beta (printed, measured void)"),
+    ("eq:supp-sp-dBeta-dAlpha", "d beta/d alpha (printed, measured void)"),
+    ("eq:supp-sp-dg (angles)", "gbar' in the angles (printed, measured void)"),
+    ("eq:sp-dfi", "g_i' = +sin d sin beta sin delta/(...) (printed)"),
+    ("eq:kgbar*eq:supp-sp-ddg", "gbar'' = kbar_g [bracket] (printed, measured void)"),
+    ("eq:supp-sp-id", "alpha+beta+gamma+delta = 2pi + K S_alpha + K S_gamma (tanSalpha2)"),
+    ("eq:supp-sp-id-2", "the ratio of eq:supp-sp-id-2 equals 1 (A(alpha,K), B(gamma,K))"),
 ]
 
 
@@ -882,6 +931,7 @@ def run_checks(dps=30, samples=20, seed=0, progress=None):
         lambda: _loop_row("eq:supp-sp-dgi", "loop derivative g' = prod g_i'", 1, lpts, dps, False),
         lambda: _loop_row("eq:supp-sp-ddgi", "loop second derivative g''", 2, lpts, dps, False),
         lambda: _loop_row("limit g'(-1)", "compact state x = -1: loop g'", 1, lpts, dps, True),
+        lambda: _mobius_slit_row(mpts, dps),
         lambda: _mobius_row(mpts, dps),
         lambda: _roots_row(loops, dps),
         lambda: _printed_rows(pts, dps),
@@ -980,6 +1030,11 @@ def main(argv=None):
         print("sqk check: --samples must be at least 1", file=sys.stderr)
         return 2
     min_digits = args.dps - 5 if args.min_digits is None else args.min_digits
+    try:
+        _strategies()
+    except ImportError as exc:
+        print(f"sqk check: {exc}", file=sys.stderr)
+        return 2
     t0 = time.perf_counter()
 
     def progress(i, n, row):

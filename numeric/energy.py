@@ -35,8 +35,20 @@ Two models, one entry point :func:`energy_path`:
     of the Lagrangian, solves the KKT system with a sparse LU factorisation and retracts
     onto the sphere by normalisation.  The path is followed from the undeployed state
     ``cos(omega) = -1`` (where ``Y`` is the undeployed pattern and ``E = 0``) by continuation
-    in ``theta``: a first-order predictor from the KKT tangent, then Newton corrections;
+    in ``theta``: a first-order predictor from the KKT tangent, then Newton corrections
+    (Levenberg-Marquardt damped when a full step does not decrease the l1 merit function);
     a step is halved when the corrector needs many iterations or fails.
+
+    Branch selection.  The compact states are degenerate: at ``cos(omega) = -1`` the
+    gauge-fixed Hessian has several zero modes besides the path (E grows like
+    ``(pi - omega)^4`` along them), so several minimising branches leave the undeployed
+    state.  The first step (opening ``first_step = 0.1`` rad) is therefore started from the
+    rigid-panel kinematic deployment ``tess.deploy(cos_omega)`` (numeric.kinematics: hinge
+    gaps averaged, moved into the gauge), which selects the branch of the mechanism.  If the
+    followed branch loses stability (the lowest constrained Hessian eigenvalue reaches zero,
+    seen for 12 x 12 shells) the state is pushed along the softest mode and energy-descent
+    Newton steps find the neighbouring minimum: the path jumps, as a quasi-static
+    minimisation would (``model.jumps`` lists the cos(omega) of such jumps).
 
 ``model="single-spring"`` (eq:cosc1hatsk)
     For 3 x 3 tessellations: the closed form ``E_S(cos beta_1)`` of the single-spring model
@@ -50,7 +62,6 @@ from __future__ import annotations
 
 import functools
 import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -67,6 +78,7 @@ __all__ = [
     "energy_path",
     "hessian_spectrum",
     "energy_from_json",
+    "eta",
     "ConvergenceError",
 ]
 
@@ -89,25 +101,25 @@ class ConvergenceError(RuntimeError):
 
 @functools.lru_cache(maxsize=1)
 def _theta_parts():
-    """Lambdified S, C, their gradients and Hessians in the 9 coordinates (X1, F2, F1)."""
+    """Lambdified S, C, their gradients and Hessians in q = (n, v1, v3) (9 numbers).
+
+    Written in the small differences v1 = F2 - X1, v3 = F1 - X1 and the unit normal n (not
+    in the raw coordinates, whose size 1/sqrt(K) would cause cancellation as K -> 0).
+    """
     import sympy as sy
 
-    xs = sy.symbols("x0:9", real=True)
-    sK, sig, m0, m1, m2 = sy.symbols("sK sig m0 m1 m2", real=True)
-    X1 = sy.Matrix(xs[0:3])
-    F2 = sy.Matrix(xs[3:6])
-    F1 = sy.Matrix(xs[6:9])
-    n = sK * X1 + sy.Matrix([m0, m1, m2])
-    v1 = F2 - X1
-    v3 = F1 - X1
+    qs = sy.symbols("q0:9", real=True)
+    sig = sy.Symbol("sig", real=True)
+    n = sy.Matrix(qs[0:3])
+    v1 = sy.Matrix(qs[3:6])
+    v3 = sy.Matrix(qs[6:9])
     S = sig * n.dot(v1.cross(v3))
     C = n.dot(v1) * n.dot(v3) - v1.dot(v3)
-    args = list(xs) + [sK, sig, m0, m1, m2]
+    args = list(qs) + [sig]
     out = {}
     for name, f in (("S", S), ("C", C)):
-        f = sy.expand(f)
-        grad = [sy.diff(f, x) for x in xs]
-        hess = [[sy.diff(g, x) for x in xs] for g in grad]
+        grad = [sy.diff(f, x) for x in qs]
+        hess = [[sy.diff(g, x) for x in qs] for g in grad]
         out[name] = (
             sy.lambdify(args, f, modules=[{}]),
             sy.lambdify(args, grad, modules=[{}]),
@@ -116,23 +128,46 @@ def _theta_parts():
     return out
 
 
+def _q_of(x9, sK, n0):
+    """q = (n, v1, v3) from (X1, F2, F1): n = sK X1 + n0, v1 = F2 - X1, v3 = F1 - X1."""
+    X1, F2, F1 = x9[0:3], x9[3:6], x9[6:9]
+    return ([sK * X1[i] + n0[i] for i in range(3)] + [F2[i] - X1[i] for i in range(3)]
+            + [F1[i] - X1[i] for i in range(3)])
+
+
+def _dq_dx(sK):
+    """The constant Jacobian dq/dx9 (9 x 9)."""
+    eye = np.eye(3)
+    z = np.zeros((3, 3))
+    return np.block([[sK * eye, z, z], [-eye, eye, z], [-eye, z, eye]])
+
+
+def _grad_x(gq, sK):
+    """dq/dx^T gq with generic arithmetic (floats or mpmath numbers)."""
+    n, v1, v3 = gq[0:3], gq[3:6], gq[6:9]
+    return ([sK * n[i] - v1[i] - v3[i] for i in range(3)] + list(v1) + list(v3))
+
+
 def _theta_derivs(x9, sK, sig, n0, order=2):
-    """theta, its gradient (9) and Hessian (9x9) for float64 input."""
+    """theta, its gradient (9) and Hessian (9x9) in (X1, F2, F1) for float64 input."""
     parts = _theta_parts()
-    args = list(map(float, x9)) + [float(sK), float(sig), *map(float, n0)]
+    x9 = np.asarray(x9, float)
+    q = _q_of(x9, float(sK), np.asarray(n0, float))
+    args = [float(v) for v in q] + [float(sig)]
     S = parts["S"][0](*args)
     C = parts["C"][0](*args)
     th = math.atan2(S, C)
     if order == 0:
         return th, None, None
-    gS = np.array(parts["S"][1](*args), float)
-    gC = np.array(parts["C"][1](*args), float)
+    A = _dq_dx(float(sK))
+    gS = A.T @ np.array(parts["S"][1](*args), float)
+    gC = A.T @ np.array(parts["C"][1](*args), float)
     D = S * S + C * C
     g = (C * gS - S * gC) / D
     if order == 1:
         return th, g, None
-    HS = np.array(parts["S"][2](*args), float)
-    HC = np.array(parts["C"][2](*args), float)
+    HS = A.T @ np.array(parts["S"][2](*args), float) @ A
+    HC = A.T @ np.array(parts["C"][2](*args), float) @ A
     num = C * gS - S * gC
     dnum = np.outer(gS, gC) + C * HS - np.outer(gC, gS) - S * HC  # d(num_i)/dx_j = [i, j]
     dD = 2 * S * gS + 2 * C * gC
@@ -189,7 +224,8 @@ class SpringModel:
         Extra fields for the JSON export (``M, N, side, panel_ids``).
     """
 
-    def __init__(self, rest_corners, hinges, omega_triple, K, orientation=None, meta=None):
+    def __init__(self, rest_corners, hinges, omega_triple, K, orientation=None, meta=None,
+                 kinematic=None):
         corners = np.array(rest_corners, dtype=float)
         if corners.ndim != 3 or corners.shape[1:] != (4, 3):
             raise ValueError(f"rest_corners must have shape (P, 4, 3), got {corners.shape}")
@@ -203,6 +239,10 @@ class SpringModel:
         self.P = P = corners.shape[0]
         self.rest_corners = corners
         self.meta = dict(meta or {})
+        #: optional callable cos_omega -> deployed corners (P, 4, 3) of the rigid mechanism
+        self.kinematic = kinematic
+        #: opening angle (rad) of the first step, started from the kinematic deployment
+        self.first_step = 0.1
 
         # union-find over hinge groups: corner (p, c) -> vertex
         parent = list(range(4 * P))
@@ -465,10 +505,9 @@ class SpringModel:
         ee = e[:, :, None] * e[:, None, :]
         h = self.k[:, None, None] * (ee + (1 - self.l0 / l)[:, None, None] * (np.eye(3) - ee))
         DI, DJ = D[self.I], D[self.J]
-        blocks = [np.einsum("nak,nkl,nbl->nab", DI, h, DI),
-                  np.einsum("nak,nkl,nbl->nab", DJ, h, DJ),
-                  -np.einsum("nak,nkl,nbl->nab", DI, h, DJ),
-                  -np.einsum("nak,nkl,nbl->nab", DJ, h, DI)]
+        hDI = h @ DI.transpose(0, 2, 1)
+        hDJ = h @ DJ.transpose(0, 2, 1)
+        blocks = [DI @ hDI, DJ @ hDJ, -(DI @ hDJ), -(DJ @ hDI)]
         Dt = np.zeros((9, 6))
         for k_, v in enumerate(trip):
             Dt[3 * k_:3 * k_ + 3, 2 * k_:2 * k_ + 2] = D[v].T
@@ -492,60 +531,140 @@ class SpringModel:
         return out
 
     # -- Newton corrector ----------------------------------------------------------------
-    def newton(self, Y, lam, target, maxit=12, gtol=1e-13, ctol=1e-14):
-        """Solve the KKT conditions at fixed theta = target; returns (Y, lam, info)."""
+    def newton(self, Y, lam, target, maxit=12, gtol=None, ctol=None, descent=False):
+        """Solve the KKT conditions at fixed theta = target; returns (Y, lam, info).
+
+        Newton/SQP steps on the KKT system, globalised by Levenberg-Marquardt damping
+        (``H + mu I`` on the free coordinates) when a full step increases the l1 merit
+        function ``E + rho |theta - target|`` without reducing the first-order residual.
+        ``descent=True`` accepts only merit decreases (used to leave an unstable branch).
+        """
         step_cap = 0.25 * float(np.min(self.l0))
-        hist = []
+        # round-off floors: coordinates are O(|y|) (the sphere radius), lengths O(l0)
+        ymax = float(np.max(np.abs(self.Y0)))
+        if gtol is None:
+            gtol = max(1e-13, 32 * 2.2e-16 * float(np.max(self.k)) * ymax)
+        if ctol is None:
+            ctol = max(1e-14, 64 * 2.2e-16 * ymax / float(np.min(self.l0)))
+        mu = 0.0
+        free = self._pattern()["free"]
+        Ifree = sp.diags(np.concatenate([free.astype(float), [0.0]])).tocsc()
+        s = self.kkt(Y, lam, target)
+        res = float(np.max(np.abs(s["g"])))
         for it in range(maxit + 1):
-            s = self.kkt(Y, lam, target)
-            res = float(np.max(np.abs(s["g"])))
-            hist.append((res, abs(s["r"])))
             if res <= gtol and abs(s["r"]) <= ctol:
                 return Y, lam, dict(iterations=it, stationarity=res, converged=True,
                                     residual=abs(s["r"]), state=s)
             if it == maxit:
                 break
-            try:
-                lu = spla.splu(s["A"])
-            except RuntimeError:
+            E0 = self.energy(Y)
+            accepted = False
+            for _attempt in range(10):
+                A = s["A"] if mu == 0 else (s["A"] + mu * Ifree).tocsc()
+                try:
+                    sol = spla.splu(A, permc_spec="MMD_AT_PLUS_A").solve(np.concatenate([-s["g"], [-s["r"]]]))
+                except RuntimeError:
+                    sol = np.full(A.shape[0], np.nan)
+                if not np.all(np.isfinite(sol)):
+                    mu = max(10 * mu, 1e-8)
+                    continue
+                dt, dlam = sol[:-1], sol[-1]
+                big = float(np.max(np.abs(dt)))
+                if big > step_cap:
+                    dt = dt * (step_cap / big)
+                    dlam = dlam * (step_cap / big)
+                Yn = self.retract(Y, s["D"], dt)
+                ln = lam + dlam
+                sn = self.kkt(Yn, ln, target)
+                resn = float(np.max(np.abs(sn["g"])))
+                rho = 2 * max(abs(lam), abs(ln)) + 1e-12
+                phi0 = E0 + rho * abs(s["r"])
+                phin = self.energy(Yn) + rho * abs(sn["r"])
+                ok_res = resn < 0.5 * res and (not descent or res < 1e-9)
+                if ok_res or phin <= phi0 + 1e-15 * (1 + abs(phi0)):
+                    accepted = True
+                    break
+                mu = max(10 * mu, 1e-8 * float(np.max(self.k)))
+            if not accepted:
                 break
-            sol = lu.solve(np.concatenate([-s["g"], [-s["r"]]]))
-            dt, dlam = sol[:-1], sol[-1]
-            if not np.all(np.isfinite(sol)):
-                break
-            big = float(np.max(np.abs(dt))) if len(dt) else 0.0
-            if big > step_cap:
-                dt *= step_cap / big
-                dlam *= step_cap / big
-            Y = self.retract(Y, s["D"], dt)
-            lam = lam + dlam
+            mu = mu / 100 if mu > 1e-12 else 0.0
+            Y, lam, s, res_old, res = Yn, ln, sn, res, resn
             # roundoff floor: a step far below the length scale with a tiny residual
             if big < 1e-14 * self.length_scale and res < 1e-10:
-                s = self.kkt(Y, lam, target)
-                res = float(np.max(np.abs(s["g"])))
                 return Y, lam, dict(iterations=it + 1, stationarity=res,
                                     converged=abs(s["r"]) < 1e-12, residual=abs(s["r"]), state=s)
-        res, rr = hist[-1]
-        return Y, lam, dict(iterations=len(hist) - 1, stationarity=res, converged=False,
-                            residual=rr, state=None)
+        return Y, lam, dict(iterations=maxit, stationarity=res, converged=False,
+                            residual=abs(s["r"]), state=None)
 
     def tangent(self, state):
         """d(chart coordinates, lambda)/d(theta target) from the KKT matrix."""
-        lu = spla.splu(state["A"])
+        lu = spla.splu(state["A"], permc_spec="MMD_AT_PLUS_A")
         rhs = np.zeros(state["m"] + 1)
         rhs[-1] = 1.0
         sol = lu.solve(rhs)
         return sol[:-1], sol[-1]
 
     # -- continuation ----------------------------------------------------------------------
+    def kinematic_start(self, theta):
+        """Starting point at opening angle theta from the kinematic (relaxed) deployment.
+
+        Uses ``self.kinematic(cos_omega) -> corners (P, 4, 3)`` when set (for a
+        Tessellation: ``tess.deploy(cos_omega).corners``); returns None otherwise.
+        """
+        if self.kinematic is None:
+            return None
+        try:
+            corners = self.kinematic(-math.cos(theta))
+        except (ValueError, ArithmeticError):
+            return None
+        return self.vertices_from_corners(corners)
+
+    def _escape(self, Y, lam, state, cur, tgt, step=0.02):
+        """Leave a branch that lost stability (fold or symmetry-breaking bifurcation).
+
+        The softest mode of the constrained Hessian is found; the state is pushed along it
+        (both signs) and energy-descent Newton steps find a minimum at a slightly larger
+        opening.  Returns the lower of the two minima, or None.
+        """
+        free = state["free"]
+        H = state["H"].toarray()[np.ix_(free, free)]
+        a = state["a"][free]
+        a = a / np.linalg.norm(a)
+        Pa = np.eye(len(a)) - np.outer(a, a)
+        Hs = 0.5 * (H + H.T)
+        big = 10.0 * (np.abs(Hs).sum(axis=1).max() + 1.0)   # pushes the a-direction to the top
+        w, U = np.linalg.eigh(Pa @ Hs @ Pa + big * np.outer(a, a))
+        v = np.zeros(2 * self.V)
+        v[free] = U[:, 0]
+        nxt = min(tgt, cur + step)
+        best = None
+        amp = 0.1 * float(np.min(self.l0))
+        for sgn in (1.0, -1.0):
+            Yp = self.retract(Y, state["D"], sgn * amp * v / np.max(np.abs(v)))
+            Yn, ln, inf = self.newton(Yp, lam, nxt, maxit=300, descent=True)
+            if inf["converged"]:
+                E = self.energy(Yn)
+                if best is None or E < best[0]:
+                    best = (E, (Yn, ln, inf, nxt))
+        return None if best is None else best[1]
+
     def follow(self, targets, max_halvings=30, progress=None):
         """Continuation from the undeployed state through the theta targets (ascending).
+
+        The undeployed state is a degenerate (compact) state: its Hessian has several zero
+        modes besides the path, so several energy-minimising branches leave it.  The first
+        step off it (and any step where the continuation stalls) therefore starts Newton from
+        the kinematic deployment when it is available (:meth:`kinematic_start`), which selects
+        the branch of the rigid-panel mechanism; every other step is warm-started from the
+        previous solution with the first-order KKT predictor.
 
         Yields ``(target, Y, lam, info)`` for each target.
         """
         Y = self.Y0.copy()
         lam = 0.0
         cur = 0.0
+        #: cos(omega) where the followed branch lost stability and the solver jumped
+        self.jumps = []
         Y, lam, info = self.newton(Y, lam, cur)
         if not info["converged"]:
             raise ConvergenceError("Newton failed at the undeployed state")
@@ -556,28 +675,87 @@ class SpringModel:
                 raise ValueError("cos(omega) values must be increasing from -1")
             while cur < tgt - 1e-15:
                 if h is None:
-                    h = tgt - cur
+                    h = 0.3          # first step off the degenerate compact state (radians)
                 h = min(h, tgt - cur)
-                dts, dls = self.tangent(state)
-                for _ in range(max_halvings):
-                    nxt = cur + h if tgt - (cur + h) > 1e-12 else tgt
-                    Yp = self.retract(Y, state["D"], dts * (nxt - cur))
-                    lp = lam + dls * (nxt - cur)
-                    Yn, ln, inf = self.newton(Yp, lp, nxt, maxit=8)
-                    if inf["converged"] and inf["iterations"] <= 6:
-                        break
-                    h *= 0.5
-                else:
+                accepted = None
+                if cur == 0.0:
+                    # small first step: the relaxed deployment is close to the branch only
+                    # near the compact state (its hinge gaps grow with the opening)
+                    first = min(tgt, self.first_step)
+                    Yk = self.kinematic_start(first)
+                    if Yk is not None:
+                        Yn, ln, inf = self.newton(Yk, 0.0, first, maxit=60)
+                        if inf["converged"]:
+                            accepted = (Yn, ln, inf, first)
+                if accepted is None:
+                    dts, dls = self.tangent(state)
+                    for _ in range(max_halvings):
+                        nxt = cur + h if tgt - (cur + h) > 1e-12 else tgt
+                        Yp = self.retract(Y, state["D"], dts * (nxt - cur))
+                        lp = lam + dls * (nxt - cur)
+                        Yn, ln, inf = self.newton(Yp, lp, nxt, maxit=8)
+                        if inf["converged"] and inf["iterations"] <= 6:
+                            accepted = (Yn, ln, inf, nxt)
+                            break
+                        h *= 0.5
+                        if h < 1e-7:
+                            break
+                if accepted is None:
+                    accepted = self._escape(Y, lam, state, cur, tgt)
+                    if accepted is not None:
+                        self.jumps.append(-math.cos(cur))
+                if accepted is None:
+                    Yk = self.kinematic_start(tgt)
+                    if Yk is not None:
+                        Yn, ln, inf = self.newton(Yk, 0.0, tgt, maxit=60)
+                        if inf["converged"]:
+                            accepted = (Yn, ln, inf, tgt)
+                if accepted is None:
                     raise ConvergenceError(f"continuation stalled at theta = {cur:.6g} "
                                            f"(cos(omega) = {-math.cos(cur):.6g})")
-                Y, lam, info, state, cur = Yn, ln, inf, inf["state"], nxt
-                if inf["iterations"] <= 3:
+                Y, lam, info, cur = accepted
+                state = info["state"]
+                if info["iterations"] <= 3:
                     h *= 2.0
                 if progress is not None:
                     progress(cur)
-            if info is not None and cur == tgt:
-                pass
             yield tgt, Y, lam, info
+
+    # -- starting points from deployed corners -------------------------------------------
+    def vertices_from_corners(self, corners):
+        """Vertex positions from panel corners (P, 4, 3) of any rigid placement.
+
+        Corners of one hinge group are averaged (a relaxed deployment has gaps at the
+        disconnected hinges), the result is projected onto the manifold and moved rigidly
+        into this model's gauge (apex at its undeployed position, y_{1,2} on the undeployed
+        great circle through the apex).
+        """
+        c = np.asarray(corners, float).reshape(-1, 3)
+        Y = np.zeros((self.V, 3))
+        np.add.at(Y, self.corner_vertex.ravel(), c)
+        Y /= np.bincount(self.corner_vertex.ravel(), minlength=self.V)[:, None]
+        if self.K > 0:
+            Y *= (1.0 / self.sK / np.linalg.norm(Y, axis=1))[:, None]
+
+            def frame(Z):
+                a = Z[self.x1] / np.linalg.norm(Z[self.x1])
+                b = Z[self.f2] - (Z[self.f2] @ a) * a
+                b /= np.linalg.norm(b)
+                return np.column_stack([a, b, np.cross(a, b)])
+
+            Rm = frame(self.Y0) @ frame(Y).T
+            return Y @ Rm.T
+        n = self.n0
+        Y = Y - np.outer((Y - self.plane_point) @ n, n)
+
+        def frame2(Z):
+            e1 = Z[self.f2] - Z[self.x1]
+            e1 -= (e1 @ n) * n
+            e1 /= np.linalg.norm(e1)
+            return np.column_stack([e1, np.cross(n, e1), n])
+
+        Rm = frame2(self.Y0) @ frame2(Y).T
+        return (Y - Y[self.x1]) @ Rm.T + self.Y0[self.x1]
 
     # -- mpmath polish -----------------------------------------------------------------
     def polish(self, Y, lam, target, dps, iterations=12):
@@ -586,8 +764,10 @@ class SpringModel:
         The residual (chart gradient of the Lagrangian and the constraint) is evaluated in
         mpmath at ``dps + guard`` digits; the correction uses the float64 KKT factorisation
         at the float solution.  Rest lengths are those of the given rest corners taken as
-        exact.  Returns (mp vertex list, mp lambda, dict with energy, stationarity,
-        residual as mpmath numbers of the global context).
+        exact.  At a degenerate (compact) state the float Jacobian is nearly singular and
+        the refinement does not contract; then the best iterate is kept and the returned
+        stationarity says how far it got.  Returns (mp vertex list, mp lambda, dict with
+        energy, stationarity, residual as mpmath numbers of the global context).
         """
         check_dps(dps)
         s = self.kkt(Y, lam, target)
@@ -631,11 +811,11 @@ class SpringModel:
                         gE[i][t] += f * d[t]
                         gE[j][t] -= f * d[t]
                 x9 = Yq[self.x1] + Yq[self.f2] + Yq[self.f1]
-                args = x9 + [sK, mp(self.sigma)] + n0
+                args = _q_of(x9, sK, n0) + [mp(self.sigma)]
                 S = parts["S"][0](*args)
                 C = parts["C"][0](*args)
-                gS = parts["S"][1](*args)
-                gC = parts["C"][1](*args)
+                gS = _grad_x(parts["S"][1](*args), sK)
+                gC = _grad_x(parts["C"][1](*args), sK)
                 D = S * S + C * C
                 th = ctx.atan2(S, C)
                 for k, v in enumerate((self.x1, self.f2, self.f1)):
@@ -662,9 +842,17 @@ class SpringModel:
                 r = r - 2 * ctx.pi * ctx.nint(r / (2 * ctx.pi))
                 return Eq, g, r, D3, th
 
+            best = None
             for _ in range(iterations):
                 Eq, g, r, D3, th = residual(Yq, lamq)
                 gmax = max(abs(c) for c in g) if g else mp(0)
+                size = max(gmax, abs(r))
+                if best is not None and size > best[0] / 2:
+                    # no contraction: the float Jacobian is too poor (degenerate compact
+                    # state); keep the best iterate
+                    Yq, lamq = best[1], best[2]
+                    break
+                best = (size, [row[:] for row in Yq], lamq)
                 tiny = mp(10) ** (-(dps + 3))
                 if gmax < tiny and abs(r) < tiny:
                     break
@@ -694,13 +882,23 @@ class SpringModel:
         """Build from a :class:`numeric.pattern.Tessellation` (helper E's data contract)."""
         meta = dict(K=tess.K, M=tess.M, N=tess.N, side=tess.side,
                     panel_ids=[list(map(int, pid)) for pid in tess.panel_ids])
-        return cls(tess.corners(), tess.hinges(), tess.omega_triple(), tess.K,
-                   orientation=orientation, meta=meta)
+        kin = None
+        if callable(getattr(tess, "deploy", None)):
+            kin = lambda c: np.asarray(tess.deploy(c).corners, float)  # noqa: E731
+        return cls(tess.corners(), tess.hinges(), tess.omega_triple(), float(tess.K),
+                   orientation=orientation, meta=meta, kinematic=kin)
 
 
 # ----------------------------------------------------------------------------------------
 # Records and export
 # ----------------------------------------------------------------------------------------
+
+def _mpstr(x, dps):
+    """All ``dps`` digits of an mpmath number as text (independent of mp.dps)."""
+    from mpmath import libmp
+
+    return libmp.to_str(x._mpf_, int(dps) + 1)
+
 
 def _num(x):
     return float(x) if not hasattr(x, "_mpf_") else float(x)
@@ -710,10 +908,12 @@ def _num(x):
 class EnergyConfiguration:
     """A state on the energy path: the panel corners (shared hinge vertices) and its energy.
 
-    ``to_json()`` has the deploy schema (K, M, N, side, cos_omega, panels[id, corners],
-    residual) plus ``energy``, ``spring_length`` ("chord"), ``springs`` (the corner pairs)
-    and per panel ``rest_corners`` so that the energy can be recomputed from the file alone
-    (:func:`energy_from_json`).
+    ``to_json()`` (JSON text, like ``Configuration.to_json``) has the deploy schema (K, M, N,
+    side, cos_omega, panels[id, corners], residual = |eta - cos(omega)|) plus ``energy``,
+    ``spring_length`` ("chord"), ``springs`` (the corner pairs) and per panel
+    ``rest_corners`` (undeployed corners) so that the energy can be recomputed from the file
+    alone (:func:`energy_from_json`); after an mpmath polish also ``energy_mp`` and per panel
+    ``corners_mp`` (decimal strings).
     """
 
     model: SpringModel
@@ -730,29 +930,35 @@ class EnergyConfiguration:
         return self.Y[self.model.corner_vertex]
 
     def to_json(self):
+        """JSON text: the deploy schema plus energy and the data to recompute it."""
+        import json
+
         m = self.model
         ids = m.meta.get("panel_ids") or [[p, 0] for p in range(m.P)]
         panels = []
         cv = m.corner_vertex
         for p in range(m.P):
+            entry = dict(id=[int(v) for v in ids[p]], corners=self.Y[cv[p]].tolist(),
+                         rest_corners=m.rest_corners[p].tolist())
             if self.Ymp is not None:
-                cs = [[str(c) for c in self.Ymp[cv[p, k]]] for k in range(4)]
-            else:
-                cs = self.Y[cv[p]].tolist()
-            panels.append(dict(id=list(ids[p]), corners=cs,
-                               rest_corners=m.rest_corners[p].tolist()))
-        return {
-            "K": m.meta.get("K", m.K),
-            "M": m.meta.get("M"),
-            "N": m.meta.get("N"),
-            "side": m.meta.get("side"),
-            "cos_omega": _num(self.cos_omega),
+                entry["corners_mp"] = [[_mpstr(c, self.dps) for c in self.Ymp[cv[p, k]]]
+                                       for k in range(4)]
+            panels.append(entry)
+        doc = {
+            "K": float(m.meta.get("K", m.K)),
+            "M": None if m.meta.get("M") is None else int(m.meta["M"]),
+            "N": None if m.meta.get("N") is None else int(m.meta["N"]),
+            "side": None if m.meta.get("side") is None else float(m.meta["side"]),
+            "cos_omega": float(self.cos_omega),
             "panels": panels,
-            "residual": _num(self.residual),
-            "energy": str(self.energy) if hasattr(self.energy, "_mpf_") else float(self.energy),
+            "residual": float(self.residual),
+            "energy": float(self.energy),
             "spring_length": "chord",
             "springs": [list(p) for p in SPRING_PAIRS],
         }
+        if hasattr(self.energy, "_mpf_"):
+            doc["energy_mp"] = _mpstr(self.energy, self.dps)
+        return json.dumps(doc)
 
 
 @dataclass
@@ -783,7 +989,11 @@ class EnergyRecord:
 
 
 def energy_from_json(doc):
-    """Recompute the multispring energy (chord springs, k = 1/l0) from an exported JSON dict."""
+    """Recompute the multispring energy (chord springs, k = 1/l0) from an export (text or dict)."""
+    if isinstance(doc, str):
+        import json
+
+        doc = json.loads(doc)
     if doc.get("spring_length") != "chord":
         raise ValueError("only chord spring lengths are supported")
     pairs = doc.get("springs", SPRING_PAIRS)
@@ -825,7 +1035,7 @@ def _as_model(obj):
 
 
 def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, progress=None,
-                configurations=True):
+                configurations=True, spectrum=0):
     """Energy along the deployment path from cos(omega) = -1.
 
     Parameters
@@ -837,6 +1047,9 @@ def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, pr
         into cos_omegas, default all) are refined with mpmath and the record's numbers are
         mpmath values.
     progress : optional callable(cos_omega) called after every continuation step.
+    spectrum : k > 0 stores the k lowest eigenvalues of the gauge-fixed Hessian of the
+        Lagrangian (``record.extra["spectrum"]``) and of its restriction to the constraint
+        tangent space (``record.extra["spectrum_constrained"]``), see :func:`hessian_spectrum`.
 
     Returns a list of :class:`EnergyRecord`, one per requested cos(omega).
     """
@@ -863,9 +1076,14 @@ def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, pr
             res = pinfo["residual"]
         conf = EnergyConfiguration(m, Y.copy(), c, E, res, Ymp=Ymp, dps=dps) \
             if configurations else None
+        extra = {}
+        if spectrum:
+            extra["spectrum"] = hessian_spectrum(m, c, k=spectrum, state=(Y, lam))
+            extra["spectrum_constrained"] = hessian_spectrum(m, c, k=spectrum, state=(Y, lam),
+                                                             constrained=True)
         out.append(EnergyRecord(cos_omega=c, energy=E, constraint_residual=res,
                                 stationarity=stat, configuration=conf, multiplier=lam,
-                                iterations=info["iterations"]))
+                                iterations=info["iterations"], extra=extra))
     return out
 
 

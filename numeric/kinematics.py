@@ -11,13 +11,23 @@ slit is ``C[min(2, M-1), min(2, N-1)]``.  In the 3 x 3 loop of the main text thi
 Relaxed tessellation
 --------------------
 1. *Slit states.*  Each slit has one degree of freedom (``numeric.slit.Slit``: all four
-   angles from ``x = cos(alpha)``).  Starting from the omega slit, the states of all slits are
-   propagated along a spanning tree of the slit grid with the complementary relations
-   eq:supp-sp-complementary (at a hinge shared by two voids the two angles sum to pi).
-   Tree edges that give the new slit's ``alpha`` or ``gamma`` are evaluated directly with
-   ``Slit.angles`` (``gamma``: the same void relabelled from ``F1``, sides ``(c, d, a, b)``);
-   edges giving ``beta`` or ``delta`` invert the monotone ``Slit.gbar`` (Newton).  Edges of the
-   first kind are preferred, so for M, N >= 3 only the omega slit itself is inverted.
+   angles from ``x = cos(alpha)``).  The states of all slits are propagated along a spanning
+   tree of the slit grid with the complementary relations eq:supp-sp-complementary (at a
+   hinge shared by two voids the two angles sum to pi).  The tree starts at the slit whose F
+   vertex is ``x[2,2]`` (``C[2,1]``, ``gamma[2,1] = pi - omega``; for strips the neighbour
+   of the omega slit at its ``X1``, if any), so the omega slit's own state comes around the
+   loop and the only non-zero gap of a 3 x 3 tessellation is at ``x'[2,2]``, as in
+   eq:supp-sp-comp.  Tree edges that give the new slit's ``alpha`` or ``gamma`` are
+   evaluated directly with ``Slit.angles`` (``gamma``: the same void relabelled from
+   ``F1``, sides ``(c, d, a, b)``); edges giving ``beta`` or ``delta`` invert the monotone
+   ``Slit.gbar`` (bisection + Newton; reflected void ``(d, c, b, a)`` for ``delta``).
+   Edges of the first kind are preferred: for M, N >= 3 no inversion is needed; strips need
+   them.  The angle passed between slits is ``x = -cos(theta)``; exactly at the compact
+   state ``cos(omega) = -1`` everything is exact, while at the other compact end
+   (``cos(omega) -> 1``, ``beta -> 0``) and at the domain ends (``alpha`` or ``gamma -> pi``)
+   angles recovered from cosines carry about half the digits (gaps ~1e-8 in float64).
+   The realised angle at ``x[2,2]`` between ``P[2,2]`` and ``P[3,2]`` is ``omega`` exactly
+   (``eta`` of ``tess.omega_triple()`` on ``config.corners``).
 2. *Panels.*  ``P[1,1]`` is fixed; panels are placed along the bottom row (left to right)
    and then up every column (eq:supp-sp-trans), each by the rotation about the shared hinge
    (eq:supp-sp-deformation).  At a void vertex ``V`` with void angle ``theta`` (undeployed
@@ -228,13 +238,13 @@ def propagate(tess, cos_omega, dps=None):
     for nb, r_own, r_nb in _neighbours(tess, node0):
         if r_own == 1 and r_nb in (0, 2):
             root, role = nb, r_nb
-            arg = -cos_omega if dps is None else -_mpf(cos_omega)
+            arg = -cos_omega if dps is None else _neg(cos_omega)
             break
     try:
         states = {root: _state_from(tess, root, role, arg, dps)}
     except DeploymentDomainError:
         raise
-    except ValueError as exc:
+    except ValueError as exc:  # Slit.angles outside its domain
         raise DeploymentDomainError(f"cos(omega) = {float(cos_omega)} infeasible: {exc}") \
             from None
     heap = []
@@ -250,7 +260,6 @@ def propagate(tess, cos_omega, dps=None):
                 counter += 1
 
     push(root)
-    ctx_cm = working(dps) if dps is not None else None
     while heap:
         cost, _, src, nb, r_own, r_nb = heapq.heappop(heap)
         if nb in states:
@@ -404,6 +413,12 @@ class Configuration:
 
         return obj_text(self.corners, self.panel_ids)
 
+    def plot(self, path, view="3d", title=None):
+        """PNG of the deployed panels (``view`` = "3d" or "pattern")."""
+        from .export import plot
+
+        return plot(self.corners, self.tess.K, path, view=view, title=title)
+
 
 def deploy(tess, cos_omega, dps=None):
     """The relaxed tessellation ``tess`` at ``cos(omega)`` (module docstring).
@@ -441,7 +456,6 @@ def deploy(tess, cos_omega, dps=None):
             if not child_next:
                 s = -s
             R[b] = R[a].dot(_rotation(planar, X[v], c, s, num))
-        Y = np.empty((len(R),) + X.shape, dtype=object if ctx else float) if False else None
         pv = L.panel_vertices
         cor = []
         for pidx in range(len(R)):
@@ -494,10 +508,11 @@ def loop_mismatch(tess, x, dps=None):
     ``alpha[2,2] = pi - beta[1,2]`` -> ``beta[2,2]``.  Float: ``x`` may be an array.
     """
     S1, S2, S3, S4 = loop_slits(tess, dps)
-    y = S4.gbar(-x if dps is None else -_mpf(x), dps)
-    y = S3.gbar(-y, dps)
-    y = S2.gbar(-y, dps)
-    y = S1.gbar(-y, dps)
+    neg = (lambda v: -v) if dps is None else _neg
+    y = S4.gbar(neg(x), dps)
+    y = S3.gbar(neg(y), dps)
+    y = S2.gbar(neg(y), dps)
+    y = S1.gbar(neg(y), dps)
     if dps is None:
         return y - x
     with working(dps) as ctx:
@@ -512,10 +527,22 @@ def _frac(x):
 
     if isinstance(x, float):
         return Fraction(x)
-    man, exp = mpmath.mpf(x).man_exp if hasattr(x, "man_exp") else (None, None)
-    sign, m, e, _ = x._mpf_
+    sign, m, e, _ = mpmath.mpf(x)._mpf_ if not hasattr(x, "_mpf_") else x._mpf_
     val = Fraction(int(m)) * (Fraction(2) ** int(e))
     return -val if sign else val
+
+
+def _neg(x):
+    """-x exactly (mpf negation would round to the caller's global precision)."""
+    import mpmath
+    from mpmath import libmp
+
+    if isinstance(x, float) or isinstance(x, int):
+        return mpmath.mp.make_mpf(libmp.from_float(-float(x)) if isinstance(x, float)
+                                  else libmp.from_int(-x))
+    if hasattr(x, "_mpf_"):
+        return mpmath.mp.make_mpf(libmp.mpf_neg(x._mpf_))
+    return -x
 
 
 def _mpf(x):

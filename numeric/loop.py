@@ -25,7 +25,7 @@ found by bracketed Newton on the convex increasing u_j(t), float64 first, then p
 mpmath.
 
 Accuracy of the float64 path (measured against 60 digits on 39 seeded random loops of
-tests/strategies.py, incl. kites, rhombi, near-rhombi, K = 0 and tiny K): with
+numeric/samples.py, incl. kites, rhombi, near-rhombi, K = 0 and tiny K): with
 delta = (c_r - x)/(1 + c_r),
 
 * g(x): <= 4e-16 absolute in the interior and at -1; near c_r the loop function has a
@@ -36,7 +36,18 @@ delta = (c_r - x)/(1 + c_r),
   numeric.slit: no cancellation for near-parallelograms or small K), growing like
   2e-16/delta near c_r (1e-13 at 1e-3, 5e-10 at 1e-6): >= 12 digits for delta >= 1e-3.
 
-The mpmath path adds GUARD_DIGITS (15) and loses the same log10(1/delta) digits near c_r.
+The mpmath path adds GUARD_DIGITS (15) and loses the same log10(1/delta) digits near c_r
+(so ``dps`` digits are correct for delta >= 1e-15 in values, 1e-14 in derivatives).
+
+Robustness details: inputs up to their own rounding beyond c_r are evaluated at c_r; inside
+the chain each slit's input is clamped to its end U_i, so a float c_r that rounds past the
+true c_r still gives g(c_r) (never an extrapolated cos > 1).  The float64 decision on the
+second compatible state is redone at 20 digits when it is within rounding (g'(-1) or
+rho(c_r + 1) within 1e-10 of 1, or a root within 1e-9 of c_r).
+
+Speed (2-core machine shared with other jobs; ``sqk bench`` measures properly): the
+vectorised float64 loop runs in chunks of 8192 points with ~12 in-place numpy passes per
+slit, 16-20 million evaluations/s; scalar mpmath at 50 digits ~4,000-10,000 evaluations/s.
 
 The planar loop of four parallelograms (K = 0, a_i = c_i, b_i = d_i) is the identity
 (eq:sp-para-loop with P = Q): every state is compatible (``is_floppy``), and
@@ -48,10 +59,12 @@ import math
 
 import mpmath
 import numpy as np
+from mpmath import libmp
+
+from fractions import Fraction
 
 from .precision import check_dps, result, to_ctx, working
-from .slit import Slit, eval_exact
-from fractions import Fraction
+from .slit import Slit, eval_exact, solve_increasing
 
 __all__ = ["Loop", "FloppyLoopError"]
 
@@ -66,7 +79,16 @@ class Loop:
     """Loop function g = g1 o g2 o g3 o g4 of four slits on the same curvature K.
 
     ``slits`` = [C1, C2, C3, C4] (:class:`numeric.slit.Slit`, or 4-tuples (a, b, c, d) with
-    ``K`` given).
+    ``K`` given).  Methods: ``loop(x, dps)``, ``derivative(x, order, dps)``,
+    ``domain(dps)``, ``compatible_states(dps)``, ``slope_at_compact(dps)``; attributes
+    ``is_mobius``, ``is_floppy``.
+
+    >>> loop = Loop([(0.34, 0.62, 0.32, 0.64), (0.47, 0.41, 0.4, 0.48),
+    ...              (0.56, 0.59, 0.55, 0.6), (0.42, 0.3, 0.35, 0.37)], K=1)
+    >>> [round(v, 12) for v in loop.compatible_states()]
+    [-1.0, -0.059694738129]
+    >>> round(loop.slope_at_compact(), 12) < 1
+    True
     """
 
     def __init__(self, slits, K=None):
@@ -74,7 +96,7 @@ class Loop:
         if len(slits) != 4:
             raise ValueError(f"a 3x3 loop needs exactly 4 slits, got {len(slits)}")
         out = []
-        for i, s in enumerate(slits):
+        for s in slits:
             if not isinstance(s, Slit):
                 if K is None:
                     raise ValueError("give Slit objects or the curvature K")
@@ -96,7 +118,7 @@ class Loop:
     # ------------------------------------------------------------------ chain pieces
     def _coeffs(self, ctx=None):
         # order of application: C4 first, C1 last
-        return [s.coefficients(None if ctx is None else None, ctx=ctx) for s in self.slits[::-1]]
+        return [s.coefficients(None, ctx=ctx) for s in self.slits[::-1]]
 
     def _F_float(self, x, t):
         """F(t) = 1 + g(x), t = 1 + x, for float x (already clipped into the domain).
@@ -107,7 +129,9 @@ class Loop:
         cf = cfs[0]
         u = Slit._w_float(cf, t, 1.0 - x, (cf.Uq1 - x) + cf.Uq1_lo)
         for cf in cfs[1:]:
-            u = Slit._w_float(cf, u)
+            # rounding may push u a hair past this slit's end U (when x is c_r rounded):
+            # evaluate at the end instead of extrapolating the root beyond it
+            u = Slit._w_float(cf, min(u, cf.U))
         return u
 
     @property
@@ -118,15 +142,22 @@ class Loop:
         return cf
 
     def _F_mp(self, ctx, cfs, t):
-        u = t
-        for cf in cfs:
-            u = Slit._w_mp(ctx, cf, u)
-        return u
+        """F(t) in ctx; the chain runs on raw libmp tuples (about twice as fast)."""
+        prec = ctx.prec
+        u = t._mpf_
+        for i, s in enumerate(self.slits[::-1]):
+            raw = s._raw_coeffs(ctx)
+            if i and libmp.mpf_cmp(u, raw["U"]) > 0:
+                u = raw["U"]
+            u = Slit._w_raw(raw, u, prec)
+        return ctx.make_mpf(u)
 
     def _jet(self, t, cfs, ctx=None, order=2, x=None):
         """(F, F', F'') at t by forward-mode chain rule (x = t - 1 given: see _F_float)."""
         val, d1, d2 = t, 1, 0
         for i, cf in enumerate(cfs):
+            if i:
+                val = np.minimum(val, cf.U) if ctx is None else min(val, cf.U)
             if ctx is None:
                 if i == 0 and x is not None:
                     w, w1, w2 = Slit._jet_float(cf, val, 1.0 - x, order=order,
@@ -147,7 +178,9 @@ class Loop:
         dlog = 0  # d log rho / dt
         du = 1  # du_i/dt
         u = t
-        for cf in cfs:
+        for i, cf in enumerate(cfs):
+            if i and u > cf.U:
+                u = cf.U
             if ctx is None:
                 w, w1, _ = Slit._jet_float(cf, u, order=1)
             else:
@@ -191,8 +224,6 @@ class Loop:
             return out.reshape(t.shape)
         with working(dps) as ctx:
             cfs, t = self._t_mp(ctx, x, dps)
-            if self.is_mobius:
-                return result(self._mobius_mp(ctx, cfs, t), dps)
             return result(self._F_mp(ctx, cfs, t) - 1, dps)
 
     @property
@@ -204,7 +235,7 @@ class Loop:
                 # u <- u / (D/N0): the division by N0 is folded into the coefficients
                 sqb = math.sqrt(cf.qb) / cf.N0
                 co.append((cf.mobius, cf.h0 / cf.N0, cf.h1 / cf.N0, sqb, cf.Uq, cf.Uq_lo,
-                           cf.Uq1, cf.Uq1_lo))
+                           cf.Uq1, cf.Uq1_lo, cf.U))
             self._cache["chunk"] = co
         return co
 
@@ -214,10 +245,14 @@ class Loop:
         D = np.empty_like(u)
         r = np.empty_like(u)
         v = np.empty_like(u)
-        for i, (mob, h0, h1, sqb, Uq, Uq_lo, Uq1, Uq1_lo) in enumerate(self._chunk_coeffs):
+        for i, (mob, h0, h1, sqb, Uq, Uq_lo, Uq1, Uq1_lo, U) in enumerate(self._chunk_coeffs):
             # v = 2 - u; the first slit takes v = 1 - x and Uq - u = (Uq - 1) - x from x
-            # itself (see _F_float)
-            np.subtract(1.0, x, out=v) if i == 0 else np.subtract(2.0, u, out=v)
+            # itself (see _F_float); later inputs are clamped to the slit's end U
+            if i == 0:
+                np.subtract(1.0, x, out=v)
+            else:
+                np.minimum(u, U, out=u)
+                np.subtract(2.0, u, out=v)
             np.multiply(v, h0, out=D)
             np.multiply(u, h1, out=r)
             D += r
@@ -237,9 +272,6 @@ class Loop:
                 D += r
             u /= D
         return u
-
-    def _mobius_mp(self, ctx, cfs, t):
-        return self._F_mp(ctx, cfs, t) - 1
 
     def derivative(self, x, order=1, dps=None):
         """g'(x) (order 1, = prod g_i'(x_i), eq:sp-dfi) or g''(x) (order 2, chain rule with
@@ -302,17 +334,20 @@ class Loop:
         if not ctx.isfinite(xv):
             raise ValueError("x = cos(beta_1) must be finite")
         cr = self._cr_ctx(ctx, dps)
-        tol = 4 * ctx.mpf(10) ** (-dps)
-        if isinstance(x, (float, np.floating)):
+        key = ("lim", ctx.prec, dps)
+        lims = self._cache.get(key)
+        if lims is None:
+            tol = 4 * ctx.mpf(10) ** (-dps)
             # a float input carries its own rounding: c_r rounded to float is accepted
-            tol = max(tol, ctx.mpf(2) ** -51)
-        if xv < -1 or xv > cr + tol * (1 + abs(cr)):
+            tol_f = max(tol, ctx.mpf(2) ** -51)
+            lims = self._cache[key] = tuple((cr + t * (1 + abs(cr)))._mpf_ for t in (tol, tol_f))
+        hi = ctx.make_mpf(lims[1] if isinstance(x, (float, np.floating)) else lims[0])
+        if xv < -1 or xv > hi:
             raise ValueError(f"x = cos(beta_1) = {mpmath.nstr(xv, 12)} outside the feasible "
                              f"domain [-1, c_r = {mpmath.nstr(cr, 12)}] of the loop")
-        t = 1 + xv
-        if t > cr + 1:
-            t = cr + 1
-        return self._coeffs(ctx), t
+        if xv > cr:
+            xv = cr
+        return self._coeffs(ctx), 1 + xv
 
     # ------------------------------------------------------------------ domain
     def _u_at(self, t, cfs, j, ctx=None):
@@ -327,29 +362,7 @@ class Loop:
         return u, du
 
     def _solve_increasing(self, fun, lo, hi, tol, ctx=None, x0=None, maxit=400):
-        """Root of an increasing function on [lo, hi] (fun(lo) < 0 <= fun(hi)) by Newton with
-        bisection safeguard; fun returns (value, derivative)."""
-        x = hi if x0 is None else x0
-        for _ in range(maxit):
-            fx, dfx = fun(x)
-            if fx == 0:
-                return x
-            if fx > 0:
-                hi = x
-            else:
-                lo = x
-            newton_ok = False
-            if dfx != 0 and (ctx is None and math.isfinite(dfx) or ctx is not None
-                             and ctx.isfinite(dfx)):
-                xn = x - fx / dfx
-                if lo < xn < hi:
-                    newton_ok = True
-            if not newton_ok:
-                xn = (lo + hi) / 2
-            if abs(xn - x) <= tol * (abs(xn) + tol) or hi - lo <= tol * (abs(hi) + tol):
-                return xn
-            x = xn
-        return x
+        return solve_increasing(fun, lo, hi, tol, ctx=ctx, x0=x0, maxit=maxit)
 
     def _cr_float(self):
         cr = self._cache.get("cr_f")
@@ -409,22 +422,14 @@ class Loop:
             raise FloppyLoopError("planar loop of parallelograms: g(x) = x for every x "
                                   "(rigidly deployable, every state compatible)")
         if dps is None:
-            states = [-1.0]
             if self.is_mobius:
                 return [-1.0, 1.0]
-            cfs = self._cf_float
-            tr = self._cr_float() + 1.0
-            r0 = self._rho(0.0, cfs)
-            if r0 >= 1.0:
-                return states
-            rr = self._rho(tr, cfs)
-            if rr < 1.0 - 4e-16:
-                return states
-            if rr <= 1.0:
-                return states + [float(tr) - 1.0]
-            ts = self._solve_increasing(lambda t: self._shift(self._rho(t, cfs, None, True)),
-                                        0.0, tr, 4e-16)
-            return states + [float(ts) - 1.0]
+            states, ambiguous = self._float_states()
+            if ambiguous:
+                # the decision (is there a root? is it at c_r?) is within float64 rounding:
+                # decide at 20 digits and round
+                return [float(v) for v in self.compatible_states(20)]
+            return states
         with working(dps) as ctx:
             if self.is_mobius:
                 return [result(-ctx.one, dps), result(ctx.one, dps)]
@@ -441,18 +446,32 @@ class Loop:
             if rr <= 1:
                 return states + [result(tr - 1, dps)]
             guess = None
-            try:
-                fl = self.compatible_states(None)
-                if len(fl) == 2:
-                    guess = ctx.mpf(fl[1]) + 1
-            except (ValueError, ZeroDivisionError):  # pragma: no cover
-                guess = None
+            fl, _amb = self._float_states()
+            if len(fl) == 2:
+                guess = ctx.mpf(fl[1]) + 1
             if guess is not None and not 0 < guess < tr:
                 guess = None
             ts = self._solve_increasing(
                 lambda t: self._shift(self._rho(t, cfs, ctx, True)), ctx.zero, tr, tol,
                 ctx=ctx, x0=guess)
             return states + [result(ts - 1, dps)]
+
+    def _float_states(self):
+        """Float64 compatible states and whether the float decision is ambiguous (g'(-1),
+        rho(t_r) within 1e-10 of 1, or a root within 1e-9 of c_r)."""
+        states = [-1.0]
+        cfs = self._cf_float
+        tr = self._cr_float() + 1.0
+        r0 = self._rho(0.0, cfs)
+        if r0 >= 1.0:
+            return states, r0 - 1.0 < 1e-12
+        rr = self._rho(tr, cfs)
+        amb = abs(rr - 1.0) < 1e-10 or 1.0 - r0 < 1e-12
+        if rr < 1.0:
+            return states, amb
+        ts = self._solve_increasing(lambda t: self._shift(self._rho(t, cfs, None, True)),
+                                    0.0, tr, 4e-16)
+        return states + [float(ts) - 1.0], amb or tr - ts < 1e-9 * tr
 
     @staticmethod
     def _shift(pair):

@@ -85,6 +85,10 @@ def mobius_loop(pairs, K, x, dps=None):
 
     ``pairs`` = [(a_i, b_i)] (a_i = c_i, b_i = d_i); float64 (numpy arrays accepted) or
     mpmath at ``dps`` digits.
+
+    >>> pairs = [(0.5, 0.3), (0.4, 0.45), (0.6, 0.2), (0.35, 0.5)]
+    >>> mobius_loop(pairs, 1, -1.0), mobius_loop(pairs, 1, 1.0), mobius_loop(pairs, 0, 0.25)
+    (-1.0, 1.0, 0.25)
     """
     check_dps(dps)
     slits = _slits(pairs, K)

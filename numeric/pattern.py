@@ -347,11 +347,19 @@ class Tessellation:
 
     Build with :meth:`square`.  Attributes: ``K, M, N, side, kb, kd`` (``(M-1, N-1)`` arrays
     indexed ``[p-1, q-1]``), ``residual`` (max abs residual of the pattern equations reached,
-    a length), ``dps``.
+    a length; mpmath with ``dps``), ``dps``, ``G`` (float gnomonic coordinates of all
+    vertices), ``Gmp`` (the same at ``dps`` digits, when polished).
+
+    >>> import math
+    >>> t = Tessellation.square(3, 3, math.pi / 3, 1, kb=0.4)   # main text Fig. 2(b)
+    >>> t.residual < 1e-15
+    True
+    >>> [round(float(x), 12) for x in t.compatible_states()]
+    [-1.0, 1.0]
     """
 
-    def __init__(self, M, N, side, K, kb, kd, tB, tU, tL, tR, dps=None, tol=None,
-                 guess=None, raw=None):
+    def __init__(self, M, N, side, K, kb, kd, tB, tU, tL, tR, dps=None, guess=None,
+                 raw=None):
         self.M, self.N = int(M), int(N)
         self.side = side
         self.K = K
@@ -450,7 +458,6 @@ class Tessellation:
         s = float(self.side)
         cor = self._corners_gnomonic(math, K, rk, s)
         self.G = np.zeros((L.nv, 2))
-        self._bpts = {}
         for v, p, q in L.boundary:
             self.G[v] = self._boundary_point(_FloatLib, cor, p, q, K, rk)
 
@@ -756,6 +763,53 @@ class Tessellation:
                                                                P[L.f1])))))
         return out
 
+    def sm_residuals(self):
+        """The SM's equations evaluated literally with its indices, float64.
+
+        Returns ``(f_tilde, f_hat)``: max |f~^m_{i,j}| of eq:supp-sp-EqSys-1 (scaled
+        geodesic distances ``d_g = arccos(v1.v2/(|v1||v2|))`` on the unit sphere, plane
+        distances for K = 0) and max |f^^m_{i,j}| of eq:supp-sp-EqSys-2 (triple products of
+        unit vectors; for K = 0 of the lifted points (x, y, 1)), with the boundary
+        eq:supp-sp-EqSysBC (x = x' at boundary nodes).  An independent check of the
+        convention of this module against the printed system.
+        """
+        K = float(self.K)
+        P = _to_point(self.G[:, 0], self.G[:, 1], K)
+        if K > 0:
+            P = P * math.sqrt(K)
+        else:
+            P = np.concatenate([P[:, :2], np.ones((len(P), 1))], axis=1)
+        vid = self.layout.vid
+
+        def x(i, j):
+            return P[vid[(i, j, 0)]]
+
+        def xp(i, j):
+            return P[vid[(i, j, 1)]]
+
+        def dg(u, v):
+            if K == 0:
+                return float(np.linalg.norm(u[:2] - v[:2]))
+            return math.acos(max(-1.0, min(1.0, float(u @ v / np.linalg.norm(u) /
+                                                      np.linalg.norm(v)))))
+
+        ft = fh = 0.0
+        for (i, j) in self.layout.nodes:
+            kb, kd = self.kb[i - 1, j - 1], self.kd[i - 1, j - 1]
+            if (i + j) % 2 == 0:
+                f1 = dg(x(i, j), xp(i + 1, j)) - kb * dg(x(i - 1, j), xp(i + 1, j))
+                f2 = dg(xp(i, j), x(i - 1, j)) - kd * dg(xp(i + 1, j), x(i - 1, j))
+                h1 = np.cross(xp(i + 1, j), x(i, j)) @ x(i - 1, j)
+                h2 = np.cross(x(i - 1, j), xp(i, j)) @ xp(i + 1, j)
+            else:
+                f1 = dg(x(i, j), x(i, j + 1)) - kb * dg(xp(i, j - 1), x(i, j + 1))
+                f2 = dg(xp(i, j), xp(i, j - 1)) - kd * dg(x(i, j + 1), xp(i, j - 1))
+                h1 = np.cross(x(i, j + 1), x(i, j)) @ xp(i, j - 1)
+                h2 = np.cross(xp(i, j - 1), xp(i, j)) @ x(i, j + 1)
+            ft = max(ft, abs(f1), abs(f2))
+            fh = max(fh, abs(float(h1)), abs(float(h2)))
+        return ft, fh
+
     # ------------------------------------------------------------------ delegation
     def deploy(self, cos_omega, dps=None):
         """The relaxed tessellation at ``cos(omega)`` (see :mod:`numeric.kinematics`)."""
@@ -797,6 +851,12 @@ class Tessellation:
         from .export import obj_text
 
         return obj_text(self.corners(), self.panel_ids)
+
+    def plot(self, path, view="pattern", title=None):
+        """PNG of the undeployed panels (``view`` = "pattern" or "3d")."""
+        from .export import plot
+
+        return plot(self.corners(), self.K, path, view=view, title=title)
 
     def __repr__(self):
         return (f"Tessellation.square(M={self.M}, N={self.N}, side={self.side!r}, K={self.K!r}; "

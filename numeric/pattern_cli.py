@@ -37,6 +37,8 @@ def _parser(cmd):
     p.add_argument("--out", default=None, help="JSON output file")
     p.add_argument("--png", default=None, help="PNG plot")
     p.add_argument("--obj", default=None, help="Wavefront OBJ output")
+    p.add_argument("--view", choices=("pattern", "3d"), default=None,
+                   help="PNG view (default: pattern for 'pattern', 3d otherwise)")
     p.add_argument("--states", action="store_true", help="print the compatible states")
     if cmd == "deploy":
         p.add_argument("--cos-omega", required=True, help="cos(omega) of the deployed state")
@@ -82,12 +84,12 @@ def main(argv):
         tess = Tessellation.square(M, N, side, K, kb=kb, kd=kd, dps=dps)
         info = {"command": cmd, "M": M, "N": N, "residual": float(tess.residual)}
         if cmd == "pattern":
-            write_outputs(tess, args.out, args.png, args.obj, view="pattern",
+            write_outputs(tess, args.out, args.png, args.obj, view=args.view or "pattern",
                           title=f"{M} x {N} pattern")
         elif cmd == "deploy":
             c = parse_number(args.cos_omega)
             cfg = tess.deploy(c)
-            write_outputs(cfg, args.out, args.png, args.obj, view="3d",
+            write_outputs(cfg, args.out, args.png, args.obj, view=args.view or "3d",
                           title=f"cos(omega) = {c:.6g}")
             info.update(cos_omega=c, hinge_gaps=[float(g) for g in cfg.residuals],
                         max_gap=float(cfg.max_residual))
@@ -97,7 +99,7 @@ def main(argv):
             tess = res.tess
             write_outputs(tess, args.out, None, args.obj)
             if args.png:
-                plot(tess.deploy(c).corners, tess.K, args.png, view="3d",
+                plot(tess.deploy(c).corners, tess.K, args.png, view=args.view or "3d",
                      title=f"designed, cos(omega*) = {c:.6g}")
             info.update(cos_omega_star=c, objective=res.objective,
                         constraint_residual=res.constraint_residual,

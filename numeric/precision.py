@@ -29,6 +29,7 @@ from __future__ import annotations
 import contextlib
 import math
 import threading
+from fractions import Fraction
 
 import mpmath
 from mpmath import libmp
@@ -103,6 +104,8 @@ def to_ctx(ctx, x):
         if not val.is_real:
             raise ValueError(f"expected a real number, got {x!r}")
         return ctx.mpf(str(val))
+    if isinstance(x, Fraction):
+        return ctx.mpf(x.numerator) / x.denominator
     return ctx.mpf(x)
 
 

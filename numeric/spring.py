@@ -22,12 +22,16 @@ haversine form with scaled functions ``S(l) = sin(l sqrt K)/sqrt K``,
 come from the half-angle formula ``tan(theta/2) = sqrt(S(s-p)S(s-q)/(S(s)S(s-o)))``.  The
 only cancellation left is the difference ``c_1 - c_hat_1`` itself (for Moebius slits it is
 ``O(K L^3)``); with ``dps`` the working precision is raised by ``log10(1/(K L^2))`` digits
-so that the result keeps ``dps`` relative digits.  In float64 the absolute error of
-``c_1 - c_hat_1`` is about ``1e-16 L``.
+so that the result keeps ``dps`` relative digits (away from the zeros of E_S).  In float64
+the absolute error of ``c_1 - c_hat_1`` is about ``1e-16 L`` inside the domain; it grows like
+``1e-16 L / sin(beta_1)`` near ``x = +-1`` (``beta_1 = acos(x)`` is ill-conditioned there)
+and like ``sqrt(1e-16) L`` next to ``c_r``, where an opening angle reaches pi and the loop
+has a square-root singularity -- use ``dps`` there.
 """
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 
@@ -82,9 +86,16 @@ def _unpack(slits, K):
     return out
 
 
+def _conv(ctx, v):
+    """to_ctx, plus exact Fractions (numeric.slit.Slit stores its sides as Fractions)."""
+    if isinstance(v, Fraction):
+        return ctx.mpf(v.numerator) / v.denominator
+    return to_ctx(ctx, v)
+
+
 def _validate(ctx, slits):
     """Convert and check the sides: positive, a + b = c + d, one common K >= 0, minor arcs."""
-    conv = [tuple(to_ctx(ctx, v) for v in s) for s in slits]
+    conv = [tuple(_conv(ctx, v) for v in s) for s in slits]
     K = conv[0][4]
     for i, (a, b, c, d, Ki) in enumerate(conv, start=1):
         if Ki != K:
@@ -119,8 +130,8 @@ class _Geo:
     def H(self, l):
         if self.K == 0:
             return l * l / 2
-        s = self.ctx.sin(l * self.r / 2)
-        return 2 * s * s / self.K
+        s = self.ctx.sin(l * self.r / 2) / self.r   # no underflow for tiny K
+        return 2 * s * s
 
     def Hinv(self, h):
         ctx = self.ctx
@@ -202,15 +213,19 @@ def _extra_digits(ctx, slits):
     return max(0, int(-ctx.log10(K * L * L))) + 5
 
 
-def _evaluate(slits, x, dps, K, keys):
+def _evaluate(slits, x, dps, K, keys, k_s=1):
+    """The requested quantities; "energy" = (k_s/2) elongation^2 is formed in the working
+    context, so no digits are lost to the caller's global precision."""
     dps = check_dps(dps)
     slits = _unpack(slits, K)
     if dps is None:
         st = _state_ctx(_Float, slits, float(x))
+        st["energy"] = float(k_s) * st["elongation"] ** 2 / 2
         return tuple(st[k] for k in keys)
     with working(dps) as ctx:
-        ctx.prec += int(3.33 * _extra_digits(ctx, [[to_ctx(ctx, v) for v in s] for s in slits]))
+        ctx.prec += int(3.33 * _extra_digits(ctx, [[_conv(ctx, v) for v in s] for s in slits]))
         st = _state_ctx(ctx, slits, to_ctx(ctx, x))
+        st["energy"] = _conv(ctx, k_s) * st["elongation"] ** 2 / 2
         return tuple(result(st[k], dps) for k in keys)
 
 
@@ -239,17 +254,12 @@ def single_spring_energy(slits, x, dps=None, k_s=1, *, K=None):
     0.0
     """
     try:
-        k_s = float(k_s) if dps is None else k_s
+        ok = float(k_s) > 0
     except (TypeError, ValueError):
-        raise ValueError(f"k_s must be a number, got {k_s!r}") from None
-    if not k_s > 0:
+        raise ValueError(f"k_s must be a positive number, got {k_s!r}") from None
+    if not ok:
         raise ValueError(f"k_s must be > 0, got {k_s}")
-
-    def one(v):
-        (el,) = _evaluate(slits, v, dps, K, ("elongation",))
-        return k_s * el * el / 2
-
-    return _map_x(one, x, dps)
+    return _map_x(lambda v: _evaluate(slits, v, dps, K, ("energy",), k_s)[0], x, dps)
 
 
 def spring_elongation(slits, x, dps=None, *, K=None):
@@ -263,6 +273,8 @@ def alpha1_hat(slits, x, dps=None, *, K=None):
 
 
 def spring_state(slits, x, dps=None, *, K=None):
-    """All intermediate quantities (beta_1, beta_2, alpha_hat, q1, beta1L, beta1R, c1hat, c1)."""
-    keys = ("beta1", "beta2", "alpha_hat", "q1", "beta1L", "beta1R", "c1hat", "c1", "elongation")
+    """All intermediate quantities (beta_1, beta_2, alpha_hat, q1, beta1L, beta1R, c1hat, c1,
+    elongation = c1hat - c1, energy = elongation^2/2 for k_S = 1) as a dict."""
+    keys = ("beta1", "beta2", "alpha_hat", "q1", "beta1L", "beta1R", "c1hat", "c1", "elongation",
+            "energy")
     return dict(zip(keys, _evaluate(slits, x, dps, K, keys)))

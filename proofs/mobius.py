@@ -10,7 +10,7 @@ from __future__ import annotations
 import mpmath
 import sympy as sp
 
-from proofs.core import Lemma, checked, erratum, failed, proved
+from proofs.core import Lemma, failed, proved
 from sqk_symbolic import mobius as M
 from sqk_symbolic.algebra import short
 

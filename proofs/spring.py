@@ -262,24 +262,35 @@ def _zeros():
     for sl, K in loops:
         roots, how = _compatible_states(sl, K)
         Es = [NS.single_spring_energy([s + (K,) for s in sl], r, dps=30) for r in roots]
-        # sign changes of c_hat_1 - c_1 on a grid over the feasible part of [-1, 1]
-        grid = [mpmath.mpf(-1) + mpmath.mpf(2) * k / 400 for k in range(0, 401)]
-        els = []
-        for xv in grid:
+        # zeros and sign changes of c_hat_1 - c_1 on a grid of the spring's feasible domain
+        # [-1, top]; top (where an angle of C_4, C_3 or C_2 reaches pi) by bisection
+        def feasible(xv):
             try:
-                els.append((xv, NS.spring_elongation([s + (K,) for s in sl], xv, dps=20)))
+                NS.alpha1_hat([s + (K,) for s in sl], xv, dps=20)
+                return True
             except ValueError:
-                break
-        zeros = [els[0][0]] if els and els[0][1] == 0 else []
-        for (x0, e0), (x1, e1) in zip(els[1:], els[2:]):
-            if e0 == 0 or e0 * e1 < 0:
+                return False
+        if feasible(mpmath.mpf(1)):
+            top = mpmath.mpf(1)
+        else:
+            lo, hi = mpmath.mpf(-1), mpmath.mpf(1)
+            for _ in range(60):
+                mid = (lo + hi) / 2
+                lo, hi = (mid, hi) if feasible(mid) else (lo, mid)
+            top = lo
+        grid = [mpmath.mpf(-1) + (top + 1) * k / 400 for k in range(0, 401)]
+        els = [(xv, NS.spring_elongation([s + (K,) for s in sl], xv, dps=20)) for xv in grid]
+        tiny = mpmath.mpf(10) ** -15
+        zeros = [xv for xv, e in els if abs(e) < tiny]
+        for (x0, e0), (x1, e1) in zip(els, els[1:]):
+            if abs(e0) >= tiny and abs(e1) >= tiny and e0 * e1 < 0:
                 zeros.append((x0 + x1) / 2)
-        top = els[-1][0] if els else None
+        zeros.sort()
         match = len(zeros) == len([r for r in roots if r <= top]) and all(
-            min(abs(z - r) for r in roots) <= mpmath.mpf(2) / 400 for z in zeros)
+            min(abs(z - r) for r in roots) <= (top + 1) / 400 for z in zeros)
         ok &= match and all(E < mpmath.mpf(10) ** -25 for E in Es)
         lines.append(f"loop {sl}, K = {K}: compatible states {[mpmath.nstr(r, 12) for r in roots]};")
-        lines.append(f"  E_S/k_S there: {[_fmt(E) for E in Es]}; sign changes of c_hat_1 - c_1 on a"
+        lines.append(f"  E_S/k_S < 1e-25 at each: {all(E < mpmath.mpf(10) ** -25 for E in Es)}; zeros (|.| < 1e-15) and sign changes of c_hat_1 - c_1 on a"
                      f" 400-cell grid of [-1, {mpmath.nstr(top, 6)}]: near {[mpmath.nstr(z, 4) for z in zeros]}")
     if not ok:
         return failed("zero sets differ", *lines)
@@ -399,10 +410,10 @@ def taylor_errors(pairs=MOBIUS, xv="0.3", Ks=None, dps=40):
     return Ks, out
 
 
-@LEMMA.step("spring.taylor", equation="eq:esSeries",
+@LEMMA.step("spring.slopes", equation="eq:esSeries",
             claim="the remainders of eq:hatc1b1, eq:gcosbeta1 (O(L^4 K^2)) and of eq:es / eq:esSeries, "
                   "supl58 (O(L^6 K^3)) fall at the claimed order in K")
-def _taylor():
+def _slopes():
     expected = {"hatc1b1": 2, "gcosbeta1": 2, "es": 3, "supl58": 3}
     lines = []
     ok = True
@@ -420,3 +431,43 @@ def _taylor():
         f"numeric: K = 1e-1 .. 1e-5 (5 decades), Moebius loop {MOBIUS}, two x, 40 digits; "
         "least-squares slope of log10|error| vs log10 K within 0.05 of the claimed order",
         *lines)
+
+
+_SERIES_STEPS = ("spring.hatc1b1", "spring.gcosbeta1", "spring.es", "spring.supl58")
+
+
+@LEMMA.step("spring.taylor", equation="eq:esSeries",
+            claim="small-K expansion of the single-spring energy: E_S/(k_S b_1^2) = (1/8)[sum a_i b_i]^2 "
+                  "K^2 sin^4(beta_1) + O(L^6 K^3) = (1/2)[g^e(cos beta_1) - cos beta_1]^2 + O(L^6 K^3) "
+                  "(main eq:esSeries, supl58)")
+def _taylor_conclusion():
+    # The conclusion rests only on the exact series steps; the numeric steps (energy, zeros,
+    # slopes) are printed after it as supporting evidence and do not enter its status.
+    results = {sid: _rerun(sid) for sid in _SERIES_STEPS}
+    lines = [f"{sid}: {st}" for sid, st in results.items()]
+    if all(st in ("proved", "erratum") for st in results.values()):
+        return proved(
+            "exact: the four power series in t = sqrt(K) above (exact coefficients, even and analytic in t)",
+            *lines,
+            "c_hat_1/b_1 and g^e(cos beta_1) - cos beta_1 share the K coefficient -(1/2) sum a_i b_i sin^2(beta_1);",
+            "squaring gives the K^2 coefficient (1/8)(sum a_i b_i)^2 sin^4(beta_1) of E_S/(k_S b_1^2), and the",
+            "remainders are the next even powers of t (O(L^4 K^2) and O(L^6 K^3) by homogeneity in the lengths).",
+            "The alpha_hat sign erratum (spring.alpha_hat) is used in its corrected form.",
+            "Numeric evidence for the remainder orders follows in spring.slopes (checked).")
+    return failed("a series step did not prove", *lines)
+
+
+def _rerun(step_id):
+    step = next(st for st in LEMMA.steps if st.id == step_id)
+    try:
+        return step.func().status
+    except Exception as exc:  # reported, not hidden
+        return f"failed ({type(exc).__name__})"
+
+
+# Print order: the exact chain up to the conclusion spring.taylor, then numeric evidence.
+_ORDER = ["spring.alpha_hat", "spring.delta", "spring.betaL", "spring.c1hat", "spring.hatc1b1",
+          "spring.gcosbeta1", "spring.es", "spring.supl58", "spring.taylor", "spring.energy",
+          "spring.zeros", "spring.slopes"]
+assert sorted(_ORDER) == sorted(st.id for st in LEMMA.steps), "step order list out of date"
+LEMMA.steps.sort(key=lambda st: _ORDER.index(st.id))

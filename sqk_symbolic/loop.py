@@ -27,8 +27,8 @@ exactly.  At x = -1 (alpha = pi) gbar' is unbounded unless a + d = b + c (then t
 compact state beta = 0 is reached and the form is rational); likewise at gamma = pi.
 
 >>> import sympy as sp
->>> gbar(1, 2, 2, 1, 1, sp.Rational(1, 3)).evalf(20)
--0.64460465962003484296
+>>> gbar(1, 2, 2, 1, 1, sp.Rational(1, 3)).evalf(20)   # reference_gbar gives the same digits
+-0.99420230955979612728
 >>> gbar(1, 2, 2, 1, 1, 1)
 -1
 """
@@ -36,14 +36,18 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+import mpmath
 import sympy as sp
+
+from numeric.precision import result, to_ctx, working
 
 from . import slit as _slit
 
-__all__ = ["gbar", "gbar_prime", "gbar_second", "loop_function"]
+__all__ = ["gbar", "gbar_prime", "gbar_second", "loop_function", "GbarValue"]
 
 _TOL = sp.Float("1e-40", 50)
 _FLOAT_TOL = 1e-12
+_MARGIN = mpmath.mpf("1e-40")
 _S = _slit.SYMBOLS
 
 
@@ -65,11 +69,19 @@ def _has_float(*vals):
     return any(v.has(sp.Float) for v in vals)
 
 
+def _params(a, b, c, d, K):
+    return _params_cached(*(sp.sympify(v) for v in (a, b, c, d, K)))
+
+
+@lru_cache(maxsize=256)
+def _params_cached(a, b, c, d, K):
+    return _Params(a, b, c, d, K)
+
+
 class _Params:
     """Validated parameters of one slit and their trigonometric values."""
 
     def __init__(self, a, b, c, d, K):
-        a, b, c, d, K = (sp.sympify(v) for v in (a, b, c, d, K))
         s = _sign(K, "K")
         if s is not None and s <= 0:
             raise ValueError(f"K must be > 0 for the spherical closed forms, got K = {K} "
@@ -80,13 +92,14 @@ class _Params:
                 raise ValueError(f"side length {name} must be > 0, got {v}")
             if _sign(sp.pi - v * rk, name) not in (None, 1):
                 raise ValueError(f"side length {name} must be < pi/sqrt(K), got {name} = {v}, K = {K}")
-        gap = sp.simplify(a + b - c - d)
+        gap = a + b - c - d       # no simplify: a numeric gap is decided by evaluation below
         if gap.is_number and gap != 0:
             tol = _FLOAT_TOL * sp.N(abs(a + b) + 1, 20) if _has_float(a, b, c, d) else _TOL
             if abs(sp.N(gap, 60)) > tol:
                 raise ValueError(f"slit sides must satisfy a + b = c + d, got a + b - c - d = {sp.N(gap, 15)}")
         self.lengths = (a, b, c, d)
         self.K = K
+        self.numeric = all(v.is_number for v in (a, b, c, d, K))
         A, B, C, D = (v * rk for v in (a, b, c, d))
         self.scaled = (A, B, C, D)
         self.trig = {_S["cA"]: sp.cos(A), _S["sA"]: sp.sin(A), _S["cB"]: sp.cos(B), _S["sB"]: sp.sin(B),
@@ -103,14 +116,32 @@ class _Params:
         return t[_S["cB"]] * t[_S["cC"]] - t[_S["sB"]] * t[_S["sC"]]
 
 
+def _gamma_margin(P, x, dps=50):
+    """(ce - cos(B + C)) / (2 s_B s_C) = 1 - s_A s_D (1 - x)/(2 s_B s_C), without cancellation:
+    < 0 means no void (gamma > pi), 0 means gamma = pi (a + b = c + d used)."""
+    with working(dps) as ctx:
+        xv = to_ctx(ctx, x)
+        A, B, C, D = (to_ctx(ctx, v) for v in P.scaled)
+        val = 1 - ctx.sin(A) * ctx.sin(D) * (1 - xv) / (2 * ctx.sin(B) * ctx.sin(C))
+        return result(val, dps)
+
+
+def _exact_sign(v):
+    """Sign of a Rational/Float exactly, else via :func:`_sign`."""
+    if v.is_Rational or v.is_Float:
+        return int(bool(v > 0)) - int(bool(v < 0))
+    return _sign(v, "x")
+
+
 def _check_x(P, x):
     """Domain of a numeric x = cos(alpha); returns the sympified x."""
     x = sp.sympify(x)
     if not x.is_number:
         return x
-    if _sign(x - 1, "x") == 1 or _sign(x + 1, "x") == -1:
-        raise ValueError(f"x = cos(alpha) must lie in [-1, 1], got {x}")
-    if _sign(P.ce(x) - P.cos_BC(), "x") == -1:
+    xv = sp.N(x, 50) if x.has(GbarValue) else x
+    if _exact_sign(xv - 1) == 1 or _exact_sign(xv + 1) == -1:
+        raise ValueError(f"x = cos(alpha) must lie in [-1, 1], got {sp.N(x, 20)}")
+    if P.numeric and _gamma_margin(P, xv) < -_MARGIN:
         raise ValueError(
             f"no convex void at x = cos(alpha) = {sp.N(x, 15)}: the diagonal X1X2 would be longer "
             f"than b + c (gamma > pi); the feasible range is cos(e sqrt K) >= cos((b + c) sqrt K)")
@@ -118,7 +149,8 @@ def _check_x(P, x):
 
 
 def _is(x, value):
-    return x.is_number and _sign(x - value, "x") == 0 and sp.simplify(x - value) == 0
+    """x is exactly the number ``value`` (structurally; no simplification of large trees)."""
+    return x.is_number and x == value
 
 
 def _template(name, P, x):
@@ -167,11 +199,84 @@ def _endpoint(P, x, order):
 
 
 def _check_gamma(P, x):
-    if x.is_number:
-        G2 = _slit.closed_forms()["G2"].xreplace(P.trig).xreplace({_S["x"]: x})
-        if _sign(G2, "G2") == 0:
+    if x.is_number and P.numeric:
+        xv = sp.N(x, 50) if x.has(GbarValue) else x
+        if abs(_gamma_margin(P, xv)) <= _MARGIN:
             raise ValueError(f"gbar' and gbar'' are unbounded at x = {sp.N(x, 15)} where gamma = pi "
-                             "(upper end of the feasible range)")
+                             "(end of the feasible range)")
+
+
+class GbarValue(sp.Function):
+    """gbar(a, b, c, d, K, x) at a numeric x, kept unevaluated.
+
+    Returned by :func:`gbar` when x is itself a large expression (e.g. inside
+    :func:`loop_function`): substituting the explicit radical form into itself four times
+    makes a tree that SymPy's ``evalf`` walks in exponential time.  ``evalf(n)`` of this
+    object evaluates the argument first and then the closed form, in linear time, raising the
+    working precision until two evaluations agree (adaptive guard digits).  ``doit()``
+    returns the explicit radical expression.
+    """
+
+    nargs = 6
+
+    @classmethod
+    def eval(cls, *args):
+        return None
+
+    def doit(self, **hints):
+        a, b, c, d, K, x = (v.doit(**hints) if hints.get("deep", True) else v for v in self.args)
+        P = _params(a, b, c, d, K)
+        return _template("gbar", P, x)
+
+    def _eval_evalf(self, prec):
+        a, b, c, d, K, x = self.args
+        P = _params(a, b, c, d, K)
+        dps = mpmath.libmp.prec_to_dps(prec)
+        prev = None
+        for guard in (10, 30, 80, 200, 500):
+            val = _gbar_mp(P, x, dps + guard)
+            if prev is not None and abs(val - prev) <= mpmath.mpf(10) ** (-(dps + 2)) * (1 + abs(val)):
+                return sp.Float(mpmath.nstr(val, dps + 5), dps)
+            prev = val
+        raise ValueError(f"gbar: could not reach {dps} digits (argument too close to a singular point)")
+
+
+def _gbar_mp(P, x, dps):
+    """gbar at x in mpmath, in a cancellation-free form (a + b = c + d used):
+
+    with u = s_A s_D (1 - x):  ce = cos(A - D) - u,  1 - ce = 2 sin^2((A - D)/2) + u,
+    c_C - c_B ce = s_B sin(B - C) + c_B u,  c_D - c_A ce = s_A sin(A - D) + c_A u,
+    ce - cos(B + C) = 2 s_B s_C - u,  r W = (1 - x) sqrt(s_A s_D (1 + x)(ce - cos(B + C))).
+    """
+    with working(dps) as ctx:
+        xv = to_ctx(ctx, x)
+        A, B, C, D = (to_ctx(ctx, v) for v in P.scaled)
+        sA, sB, sC, sD = ctx.sin(A), ctx.sin(B), ctx.sin(C), ctx.sin(D)
+        cA, cB = ctx.cos(A), ctx.cos(B)
+        omx = 1 - xv
+        if omx == 0:
+            return mpmath.mpf(-1)
+        u = sA * sD * omx
+        one_m_ce = 2 * ctx.sin((A - D) / 2) ** 2 + u
+        one_p_ce = 2 - one_m_ce
+        num = (sB * ctx.sin(B - C) + cB * u) * (sA * ctx.sin(A - D) + cA * u)
+        rad = sA * sD * (1 + xv) * (2 * sB * sC - u)
+        if rad < 0:
+            rad = ctx.zero if rad > -ctx.mpf(10) ** (-dps) else rad
+        rw = omx * ctx.sqrt(rad)
+        val = (num - sA * sD * rw) / (sA * sB * one_m_ce * one_p_ce)
+        return result(val, dps)
+
+
+def _large(x):
+    if not x.is_number or x.is_Rational or x.is_Float:
+        return False
+    if x.has(GbarValue):
+        return True
+    for n, _ in enumerate(sp.preorder_traversal(x)):
+        if n > 300:
+            return True
+    return False
 
 
 def gbar(a, b, c, d, K, x):
@@ -180,16 +285,20 @@ def gbar(a, b, c, d, K, x):
     gbar(x) = [(c_C - c_B ce)(c_D - c_A ce) - s_A s_D sqrt(1 - x^2) sqrt(G2)] / (s_A s_B (1 - ce^2)),
     ce = c_A c_D + s_A s_D x,  G2 = 1 - c_B^2 - c_C^2 - ce^2 + 2 c_B c_C ce,
     with c_A = cos(a sqrt K), s_A = sin(a sqrt K), ...  gbar(1) = -1 exactly (undeployed state).
+    For a numeric x that is itself a large expression a :class:`GbarValue` is returned
+    (same value, linear-time ``evalf``).
 
     >>> import sympy as sp
     >>> round(float(gbar(1, 2, 2, 1, sp.Rational(1, 4), 0)), 12)
-    -0.155604829413
+    -0.578604148143
     """
-    P = _Params(a, b, c, d, K)
+    P = _params(a, b, c, d, K)
     x = _check_x(P, x)
     end = _endpoint(P, x, 0)
     if end is not None:
         return end
+    if _large(x):
+        return GbarValue(*P.lengths, P.K, x)
     return _template("gbar", P, x)
 
 
@@ -199,10 +308,10 @@ def gbar_prime(a, b, c, d, K, x):
     feasible range; exact limit at the compact state x = 1.
 
     >>> import sympy as sp
-    >>> round(float(gbar_prime(1, 2, 2, 1, sp.Rational(1, 4), 0)), 12)
-    -0.822002034017
+    >>> round(float(gbar_prime(1, 2, 2, 1, sp.Rational(1, 4), 0)), 12)   # mpmath.diff of the reference
+    -0.513932099663
     """
-    P = _Params(a, b, c, d, K)
+    P = _params(a, b, c, d, K)
     x = _check_x(P, x)
     end = _endpoint(P, x, 1)
     if end is not None:
@@ -214,7 +323,7 @@ def gbar_prime(a, b, c, d, K, x):
 def gbar_second(a, b, c, d, K, x):
     """d^2 cos(beta)/d cos(alpha)^2 = kbar_g * [bracket] (eq:supp-sp-ddg, eq:kgbar), the
     sines and cosines of beta, gamma, delta written through x; exact limit at x = 1."""
-    P = _Params(a, b, c, d, K)
+    P = _params(a, b, c, d, K)
     x = _check_x(P, x)
     end = _endpoint(P, x, 2)
     if end is not None:
@@ -244,7 +353,11 @@ def loop_function(slits, K, x):
         if len(sl) != 4:
             raise ValueError(f"each slit is a tuple (a, b, c, d), got {sl!r}")
         try:
-            y = gbar(*sl, K, -y)
+            z = gbar(*sl, K, -y)
+            if y.is_number and z.is_number and not z.is_Rational and not isinstance(z, GbarValue):
+                # keep the composition unevaluated so evalf stays linear in the depth
+                z = GbarValue(*_params(*sl, K).lengths, sp.sympify(K), -y)
         except ValueError as exc:
             raise ValueError(f"slit C_{len(slits) - k}: {exc}") from None
+        y = z
     return y

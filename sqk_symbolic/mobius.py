@@ -29,7 +29,7 @@ import functools
 
 import sympy as sp
 
-from .algebra import reduce_to_zero, short
+from .algebra import reduce_to_zero
 
 __all__ = [
     "mobius_PQ",
@@ -112,10 +112,11 @@ def mobius_map(av, bv, Kv, xv):
 def mobius_loop(pairs, Kv, xv):
     """The Moebius loop function ``g^e = g^e_1 o g^e_2 o g^e_3 o g^e_4`` (eq:sp-para-loop).
 
-    ``pairs`` are the four ``(a_i, b_i)`` (with ``c_i = a_i``, ``d_i = b_i``), ``K >= 0``,
-    ``x = cos(beta_1)`` in ``[-1, 1]``.  Returns the exact expression
-    ``((P+Q)x + (P-Q)) / ((P+Q) + (P-Q)x)``, ``P = prod P_i``, ``Q = prod Q_i``.
-    Raises ``ValueError`` for a wrong number of slits or values outside the domain.
+    ``pairs`` are the ``(a_i, b_i)`` of C_1..C_4 (with ``c_i = a_i``, ``d_i = b_i``; like
+    :func:`sqk_symbolic.loop.loop_function`, any nonempty sequence is accepted and composed
+    with the first pair outermost), ``K >= 0``, ``x = cos(beta_1)`` in ``[-1, 1]``.  Returns
+    the exact expression ``((P+Q)x + (P-Q)) / ((P+Q) + (P-Q)x)``, ``P = prod P_i``,
+    ``Q = prod Q_i``.  Raises ``ValueError`` for an empty sequence or values outside the domain.
 
     >>> import sympy as sp
     >>> mobius_loop([(1, 1)] * 4, 1, -1)
@@ -124,9 +125,9 @@ def mobius_loop(pairs, Kv, xv):
     try:
         pairs = list(pairs)
     except TypeError:
-        raise ValueError("pairs must be a sequence of four (a, b) pairs") from None
-    if len(pairs) != 4:
-        raise ValueError(f"a 3x3 loop has four slits; got {len(pairs)} pairs")
+        raise ValueError("pairs must be a sequence of (a, b) pairs") from None
+    if not pairs:
+        raise ValueError("mobius_loop needs at least one (a, b) pair (four for a 3x3 tessellation)")
     Kv = _check_number("K", Kv, positive=False)
     xv = _check_x(xv)
     P, Q = sp.Integer(1), sp.Integer(1)
@@ -135,10 +136,7 @@ def mobius_loop(pairs, Kv, xv):
         r = sp.sqrt(Kv)
         P *= sp.cos((av + bv) * r / 2) ** 2
         Q *= sp.cos((av - bv) * r / 2) ** 2
-    out = _apply(P, Q, xv)
-    if not out.free_symbols:
-        out = sp.nsimplify(out) if out.is_Rational else out
-    return out
+    return _apply(P, Q, xv)
 
 
 # ----------------------------------------------------------------------------------------
@@ -316,6 +314,3 @@ def derive_converse():
     sol_main = sp.solve([sp.Eq(A + B, C + D), sp.Eq(A + D, B + C)], [C, D], dict=True)
     return {"branches": out, "main": sol_main}
 
-
-def describe(expr, limit=160):
-    return short(expr, limit)

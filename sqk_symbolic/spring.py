@@ -26,7 +26,7 @@ import sympy as sp
 from .algebra import reduce_to_zero
 
 __all__ = ["derive_c1hat", "derive_betaL", "derive_series", "c1hat_closed_form",
-           "series_symbols"]
+           "series_symbols", "c1_hat", "spring_energy"]
 
 # algebraic variables: c_X = cos(X sqrt K), s_X = sin(X sqrt K) for X = a, b, d (slit 1);
 # alpha_hat (ah) and beta_1 (be) as angles
@@ -41,6 +41,44 @@ def c1hat_closed_form(c_a, s_a, c_b, s_b, c_d, s_d, c_ah, s_ah, c_be, s_be):
     return (s_b * s_d * (s_ah * s_be - c_ah * c_be * c_a)
             + s_a * s_b * c_d * c_be
             + c_b * (c_ah * s_a * s_d + c_a * c_d))
+
+
+def c1_hat(slits, K, x):
+    """Exact ``c_hat_1`` (eq:cosc1hatsk with the corrected angle, see proofs/spring.py).
+
+    ``slits``: four ``(a, b, c, d)`` tuples of C_1..C_4; ``K > 0``; ``x = cos(beta_1)``.
+    ``cos(alpha_hat_1) = -g_2 o g_3 o g_4(x)`` with ``g_i(y) = gbar_i(-y)``
+    (:func:`sqk_symbolic.loop.gbar`).  Returns a SymPy expression; raises ``ValueError``
+    outside the domain (from ``gbar``) or for a wrong number of slits.  Exact rational
+    input builds a large nested expression (~15000 operations for four general slits); for
+    numbers pass SymPy Floats of the wanted precision, or use :mod:`numeric.spring`.
+    """
+    from .loop import gbar
+
+    slits = list(slits)
+    if len(slits) != 4 or any(len(sl) != 4 for sl in slits):
+        raise ValueError("c1_hat needs four slits (a, b, c, d) of a 3x3 tessellation")
+    K = sp.sympify(K)
+    x = sp.sympify(x)
+    y = x
+    for k in (3, 2, 1):                                # g_4 acts first
+        try:
+            y = gbar(*slits[k], K, -y)
+        except ValueError as exc:
+            raise ValueError(f"slit C_{k + 1}: {exc}") from None
+    c_ah = -y                                          # cos(alpha_hat_1) = -cos(beta_2)
+    s_ah = sp.sqrt(1 - c_ah**2)                        # alpha_hat_1 in [0, pi]
+    a, b, c, d = (sp.sympify(v) for v in slits[0])
+    r = sp.sqrt(K)
+    Phi = c1hat_closed_form(sp.cos(a * r), sp.sin(a * r), sp.cos(b * r), sp.sin(b * r),
+                            sp.cos(d * r), sp.sin(d * r), c_ah, s_ah, x, sp.sqrt(1 - x**2))
+    return sp.acos(Phi) / r
+
+
+def spring_energy(slits, K, x, k_s=1):
+    """Exact ``E_S = (k_S/2)(c_1 - c_hat_1)^2`` of the single-spring model (SM Sec. VI.A)."""
+    c1 = sp.sympify(list(slits)[0][2])
+    return sp.sympify(k_s) / 2 * (c1 - c1_hat(slits, K, x)) ** 2
 
 
 @functools.lru_cache(maxsize=None)

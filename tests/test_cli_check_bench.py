@@ -15,8 +15,10 @@ from numeric import bench, check, cli
 
 def test_check_passes_in_process(tmp_path, capsys):
     out = tmp_path / "check.json"
-    code = check.main(["--samples", "4", "--dps", "20", "--seed", "1", "--quiet",
-                       "--json", str(out)])
+    with mpmath.workdps(17):
+        code = check.main(["--samples", "4", "--dps", "20", "--seed", "1", "--quiet",
+                           "--json", str(out)])
+        assert mpmath.mp.dps == 17  # the global precision is never touched
     text = capsys.readouterr().out
     assert code == 0, text
     data = json.loads(out.read_text())
@@ -47,7 +49,7 @@ def test_check_rejects_bad_arguments(argv, capsys):
 def test_check_fails_when_a_closed_form_is_wrong(monkeypatch):
     """A deliberately wrong gbar (off by 1e-12 x) must make its row FAIL, and only through
     the sym pairs (the reference and the numeric layer still agree)."""
-    import strategies as S
+    import tests.strategies as S
     import sqk_symbolic.loop as real
 
     def wrong_gbar(a, b, c, d, K, x):
@@ -91,9 +93,18 @@ def test_compiled_closed_form_uses_private_context():
         assert abs(v - (mpmath.pi / 3 + mpmath.sqrt(2) * mpmath.pi)) < mpmath.mpf(10) ** -58
 
 
-def test_bench_quick_writes_json(tmp_path, capsys):
+def _without_optional_groups(monkeypatch):
+    """The pattern / energy row groups have their own tests; keep this smoke test fast."""
+    for _, module in bench.OPTIONAL_GROUPS:
+        monkeypatch.setitem(sys.modules, module, None)  # import raises ImportError
+
+
+def test_bench_quick_writes_json(tmp_path, capsys, monkeypatch):
+    _without_optional_groups(monkeypatch)
     out = tmp_path / "bench.json"
-    assert bench.main(["--quick", "--json", str(out), "--no-progress"]) == 0
+    with mpmath.workdps(17):
+        assert bench.main(["--quick", "--json", str(out), "--no-progress"]) == 0
+        assert mpmath.mp.dps == 17
     text = capsys.readouterr().out
     assert "float64 vector" in text and "mpmath" in text and "machine:" in text
     data = json.loads(out.read_text())
@@ -108,10 +119,12 @@ def test_bench_quick_writes_json(tmp_path, capsys):
         need = 11 if r["dps"] is None else r["dps"] - 1
         assert r["digits"] >= need, r
         assert r["seconds_per_eval"] > 0 and r["evals_per_second"] > 0
-    assert "pattern" in data and "energy" in data
+    assert data["pattern"] is None and data["energy"] is None
+    assert "numeric.bench_pattern not available" in text
 
 
 def test_bench_includes_optional_groups(monkeypatch, tmp_path, capsys):
+    _without_optional_groups(monkeypatch)
     fake = types.ModuleType("numeric.bench_pattern")
     fake.rows = lambda quick: [{"case": "3x3", "quick": quick, "seconds": 0.5}]
     monkeypatch.setitem(sys.modules, "numeric.bench_pattern", fake)

@@ -60,7 +60,6 @@ def test_design_bad_target():
         Tessellation.square(2, 4, 1.0, 1, kb=0.4).design(0.0)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("target", [0.0, 1 / math.sqrt(2)])
 def test_figS7_design_5x5(target):
     # SM Fig. S7: 5x5, side pi/3, K = 1, designed compatible at cos(omega*) = 0, 1/sqrt(2)
@@ -72,3 +71,12 @@ def test_figS7_design_5x5(target):
     s = d.compatible_states()
     assert s == pytest.approx([-1.0, target], abs=1e-9)
     assert all_hinge_gaps(d, d.deploy(target)) < 1e-10
+
+
+@pytest.mark.slow
+def test_slsqp_same_optimum():
+    t = Tessellation.square(3, 3, math.pi / 3, 1, kb=0.4)
+    a = t.design(0.0)
+    b = t.design(0.0, method="SLSQP")
+    assert a.objective == pytest.approx(b.objective, rel=1e-5)
+    assert np.allclose(a.kb, b.kb, atol=1e-4) and np.allclose(a.kd, b.kd, atol=1e-4)

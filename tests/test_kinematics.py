@@ -92,15 +92,23 @@ def test_second_state_matches_loop_and_closes():
 
 
 def test_compatible_states_dps():
-    with mpmath.workdps(40):
-        t = Tessellation.square(3, 3, mpmath.pi / 3, 1, kb=mpmath.mpf("0.4"),
-                                kd=mpmath.mpf("0.3"), dps=30)
-        s = t.compatible_states(dps=30)
-        ref = t.loop(dps=30).compatible_states(dps=30)
-        assert len(s) == 2
-        assert abs(s[1] - ref[1]) < mpmath.mpf("1e-27")
-        cfg = t.deploy(s[1], dps=30)
-        assert max(cfg.residuals) < mpmath.mpf("1e-25")
+    # exact input (SymPy numbers) and the default global precision: nothing may round to 15
+    # digits on the way
+    import sympy
+
+    t = Tessellation.square(3, 3, sympy.pi / 3, 1, kb=sympy.Rational(2, 5),
+                            kd=sympy.Rational(3, 10), dps=30)
+    assert mpmath.mp.dps == 15
+    s = t.compatible_states(dps=30)
+    ref = t.loop(dps=30).compatible_states(dps=30)
+    assert len(s) == 2
+    assert abs(s[1] - ref[1]) < mpmath.mpf("1e-27")
+    assert abs(s[1] - t.compatible_states()[1]) < 1e-14
+    cfg = t.deploy(s[1], dps=30)
+    assert max(cfg.residuals) < mpmath.mpf("1e-25")
+    t4 = Tessellation.square(4, 3, 1, 1, kb=sympy.Rational(2, 5), kd=sympy.Rational(33, 100),
+                             dps=30)
+    assert [float(x) for x in t4.compatible_states(dps=30)] == [-1.0]
 
 
 @pytest.mark.parametrize("M,N", [(2, 2), (2, 5), (6, 2), (2, 3)])
@@ -165,6 +173,15 @@ def test_configuration_json():
     assert [p["id"] for p in doc["panels"]] == [list(x) for x in t.panel_ids]
     assert np.allclose([p["corners"] for p in doc["panels"]], cfg.corners)
     assert cfg.to_obj().count("\nf ") == 12
+
+
+def test_configuration_png(tmp_path):
+    pytest.importorskip("matplotlib")
+    t = Tessellation.square(4, 3, 1.0, 0, kb=0.4, kd=0.45)
+    for view in ("3d", "pattern"):
+        p = t.deploy(-0.2).plot(str(tmp_path / f"{view}.png"), view=view)
+        assert open(p, "rb").read(4) == b"\x89PNG"
+    assert open(t.plot(str(tmp_path / "u.png")), "rb").read(4) == b"\x89PNG"
 
 
 ratio = st.floats(0.3, 0.6)

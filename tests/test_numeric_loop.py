@@ -1,7 +1,6 @@
 """numeric.loop / numeric.mobius: the loop function g = g1 o g2 o g3 o g4 (eq:sp-comp)
 against a chain of 3D-vector reference slits, mpmath.diff, the Moebius closed form, and its
 compatible states and feasible domain."""
-import math
 from fractions import Fraction
 
 import mpmath
@@ -280,3 +279,24 @@ def test_derivative_infinite_at_branch_point():
     assert loop.derivative(loop.domain(30)[1], 1, dps=30) > 1e12
     # points beyond c_r by an ulp are clamped to it: large, never NaN
     assert loop.derivative(np.array([np.nextafter(cr, 2.0), cr]))[0] > 1e6
+
+
+def test_nearly_hemispherical_rhombus_loop():
+    """Regression (case of tests/strategies.random_loops(60, seed=5)): K near its maximum for
+    the long rhombus (a + b = pi/sqrt(K) (1 - 1e-9)), c_r = 1 - 2.8e-26, and g rises steeply
+    just below c_r.  float(c_r) = 1.0 lies past c_r: the chain clamps to the slit ends
+    instead of extrapolating (g(1.0) stayed > 1 otherwise), and the float decision on the
+    second state agrees with 40 digits."""
+    K = 1.3365049964082603
+    slits = [(0.5000069828692473, 0.4999930171307527, 0.4999999999798441, 0.5000000000201559),
+             (1.3587344401044834,) * 4, (0.5,) * 4, (0.08689315601219959,) * 4]
+    loop = Loop(slits, K=K)
+    cr = loop.domain(40)[1]
+    assert 0 < 1 - cr < 1e-20
+    assert loop.domain()[1] == 1.0
+    with mpmath.workdps(50):
+        g_cr = loop(cr, 40)
+        assert g_cr < cr  # no second state: g(c_r) < c_r (value about c_r - 1.8e-5)
+        assert abs(loop(1.0) - float(g_cr)) < 1e-12
+    assert loop.compatible_states() == [-1.0]
+    assert len(loop.compatible_states(40)) == 1

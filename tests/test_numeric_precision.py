@@ -9,7 +9,8 @@ Accuracy model asserted (float64), from the docstrings of numeric/slit.py and
 numeric/loop.py:
 
 * gbar (|cos beta| <= 1, absolute): 1e-12, growing like eps/sqrt(gap) at the branch point
-  where alpha or gamma reaches pi (gap = relative distance of x to that end);
+  where alpha or gamma reaches pi (gap = relative distance of x to that end), plus the
+  conditioning eps/(pi - (a+b) sqrt K) of P = cos^2((a+b) sqrt(K)/2) near the K bound;
 * gbar', gbar'' (relative; gbar'' relative to |gbar''| + |gbar'|/width, because near
   parallelograms gbar'' ~ 0 is a difference of O(|gbar'|) terms): 1e-12 + C eps/gap;
 * loop g (absolute): 1e-12 + C eps/sqrt(c_r - x) (numeric/loop.py: "error grows like
@@ -19,11 +20,10 @@ import math
 
 import mpmath
 import numpy as np
-import pytest
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import strategies as S
+import tests.strategies as S
 from numeric.check import ref_loop, ref_slit
 from numeric.loop import Loop
 from numeric.mobius import mobius_loop
@@ -52,10 +52,10 @@ def _bound_gap(slit):
         return float(mpmath.pi - (mpmath.mpf(slit.a) + slit.b) * mpmath.sqrt(slit.K))
 
 
-def _ill_conditioned_corner(p):
-    """Moebius slit near its K bound opened to alpha -> pi: see test_mobius_near_bound."""
-    return p.slit.a == p.slit.c and p.slit.b == p.slit.d and _bound_gap(p.slit) < 1e-2 \
-        and p.x < -0.9
+def _bound_term(p):
+    """Conditioning of P = cos^2((a+b) sqrt(K)/2) ~ (pi - (a+b) sqrt K)^2/4 w.r.t. the
+    rounding of the scaled perimeter: eps/(pi - (a+b) sqrt K)."""
+    return 10 * EPS / _bound_gap(p.slit)
 
 
 def _err(v, r):
@@ -67,19 +67,17 @@ def _err(v, r):
 @settings(max_examples=60, deadline=None)
 @given(S.slit_points())
 def test_float64_gbar_matches_reference(p):
-    assume(not _ill_conditioned_corner(p))
     gap, _ = _rel_gap(p)
     r = ref_slit(p.slit, p.x, 0, REF_DPS)
     v = _slit(p.slit).gbar(p.x)
     assert isinstance(v, float)
-    tol = 1e-12 + C / math.sqrt(max(gap, 1e-300))
+    tol = 1e-12 + C / math.sqrt(max(gap, 1e-300)) + _bound_term(p)
     assert _err(v, r) <= tol, (p, v, r)
 
 
 @settings(max_examples=40, deadline=None)
 @given(S.slit_points(), st.sampled_from([1, 2]))
 def test_float64_gbar_derivatives_match_reference(p, n):
-    assume(not _ill_conditioned_corner(p))
     gap, width = _rel_gap(p)
     s = _slit(p.slit)
     r = ref_slit(p.slit, p.x, n, REF_DPS)
@@ -88,22 +86,36 @@ def test_float64_gbar_derivatives_match_reference(p, n):
         scale = abs(r)
     else:
         scale = abs(r) + abs(ref_slit(p.slit, p.x, 1, 30)) / width
-    tol = 1e-12 + C / max(gap, 1e-300)
+    tol = 1e-12 + C / max(gap, 1e-300) + _bound_term(p)
     assert _err(v, r) <= tol * float(scale), (p, v, r)
 
 
 @settings(max_examples=25, deadline=None)
 @given(S.slit_points(x_kinds=("interior", "near_compact", "near_lower")))
 def test_float64_angles_match_measured_angles(p):
-    assume(not _ill_conditioned_corner(p))
+    if p.x == 1:
+        return  # the measured void is degenerate; compact angles: test_compact_state_is_exact
     gap, _ = _rel_gap(p)
     with mpmath.workdps(REF_DPS + 20):
         alpha = mpmath.acos(p.x)
     ref = S_reference_angles(p, alpha)
     got = _slit(p.slit).angles(p.x)
-    tol = 1e-12 + C / math.sqrt(max(gap, 1e-300))
+    tol = 1e-12 + C / math.sqrt(max(gap, 1e-300)) + _bound_term(p)
     for g, r, name in zip(got, ref, "abgd"):
         assert _err(g, r) <= tol * max(1.0, float(abs(r))), (name, p, g, r)
+
+
+def test_float64_compact_slope_of_extreme_kite():
+    """Found by hypothesis (profile explore; was 3.4e-12 relative, fixed in numeric/slit.py).
+    The limit is
+    gbar'(1) = -(d/b) (a+b)^2/(sqrt(ac) + sqrt(bd))^2 = -(a+b)^2/(4 b^2) for a kite, K = 0
+    (numeric/slit.py docstring); compared here with the one-sided mpmath.diff of the
+    3D-vector reference."""
+    a, b = 0.99999999999, 1.000000082740371e-11
+    sl = S.SlitParams(a, b, b, a, 0.0)
+    r = ref_slit(sl, 1.0, 1, REF_DPS)
+    v = Slit(a, b, b, a, K=0).gbar_prime(1.0)
+    assert _err(v, r) <= 1e-12 * float(abs(r))
 
 
 def S_reference_angles(p, alpha):
@@ -124,6 +136,19 @@ def test_mpmath_gbar_has_the_requested_digits(p):
             assert abs(v - r) <= mpmath.mpf(10) ** (2 - dps) * scale, (m, p)
 
 
+@settings(max_examples=20, deadline=None)
+@given(S.slit_points(x_kinds=("interior", "near_compact", "compact")))
+def test_gbar_inverse_inverts_the_reference(p):
+    """x = gbar^{-1}(y) for y = cos(beta) measured on the reference void at x (60 digits)."""
+    y = ref_slit(p.slit, p.x, 0, REF_DPS)
+    s = _slit(p.slit)
+    x = s.gbar_inverse(y, dps=40)
+    slope = ref_slit(p.slit, p.x, 1, 30)
+    with mpmath.workdps(40):
+        # error in x times |gbar'| is the error in y: relative to |y| + 1
+        assert abs(x - p.x) * min(abs(slope), 1) <= mpmath.mpf(10) ** -35, p
+
+
 def test_vectorised_equals_scalar_float64():
     pts = S.random_slit_points(10, seed=3, x_kinds=("interior", "near_compact"))
     for p in pts:
@@ -136,10 +161,6 @@ def test_vectorised_equals_scalar_float64():
             assert v == s.gbar(float(x))
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "numeric/slit.py Moebius branch: D = e0 + e1*u cancels when P = cos^2((a+b)sqrt(K)/2) -> 0 "
-    "and x -> -1 (error ~ eps/P); the form D = 2P + sin(A) sin(B) (1 + x) has no "
-    "cancellation (reported to the lead)"))
 def test_mobius_near_bound_opened_to_pi():
     """Moebius slit, (a+b) sqrt(K) = pi (1 - 1e-5), at x = cos(alpha) = -1 + 1e-9.
 

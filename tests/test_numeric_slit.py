@@ -144,7 +144,8 @@ def test_mobius_form_equals_general_form(lengths, K):
             ca = cb = 1
             sa = sb = 0
         else:
-            ca, cb, sa, sb = mpmath.cos(a * r), mpmath.cos(b * r), mpmath.sin(a * r), mpmath.sin(b * r)
+            ca, cb = mpmath.cos(a * r), mpmath.cos(b * r)
+            sa, sb = mpmath.sin(a * r), mpmath.sin(b * r)
         y = mpmath.mpf("0.3")
         gei = (y * (1 + ca * cb) - sa * sb) / ((1 + ca * cb) - y * sa * sb)
         assert abs(s.gbar(-y, 40) - gei) < mpmath.mpf(10) ** -35
@@ -254,3 +255,98 @@ def test_points_outside_domain_raise():
         s.gbar(mpmath.mpf(lo) - mpmath.mpf("1e-20"), dps=30)
     with pytest.raises(ValueError, match="dps"):
         s.gbar(0.5, dps=0)
+
+
+@pytest.mark.parametrize("name", ["general", "kite", "gamma-end", "big-K", "near-pi"])
+def test_paper_forms_of_the_derivatives(name):
+    """The printed eq:supp-sp-dg and eq:supp-sp-ddg (with eq:kgbar), evaluated on the
+    *measured* angles of the 3D reference, agree with the stable closed forms."""
+    s = CASES[name]()
+    a, b, c, d, K = s.values(70)
+    for x in _points(s, 40)[2:5]:
+        with mpmath.workdps(60):
+            al, be, ga, de = reference_angles(a, b, c, d, K, mpmath.acos(x), dps=50)
+            r = mpmath.sqrt(K)
+            sA, sB, sC, sD = (mpmath.sin(t * r) for t in (a, b, c, d))
+            sin, cot = mpmath.sin, mpmath.cot
+            dg = -sD * sin(be) * sin(de) / (sB * sin(al) * sin(ga))
+            kg = sin(be) * sin(de) * sD / (sin(al) ** 2 * sin(ga) ** 2 * sB ** 2 * sC)
+            ddg = kg * (-sA * sD * sin(al) * cot(ga) - sB * sC * sin(ga) * cot(al)
+                        - sA * sB * sin(be) * cot(de) - sC * sD * sin(de) * cot(be))
+            assert abs(s.gbar_prime(x, 45) - dg) < 1e-38 * abs(dg)
+            assert abs(s.gbar_second(x, 45) - ddg) < 1e-38 * abs(ddg)
+
+
+@pytest.mark.parametrize("name", ["general", "kite", "gamma-end", "big-K", "thin"])
+def test_paper_arccos_form_sp_cos_1(name):
+    """The printed eq. sp-cos-1 (arccos of the two triangle cosines, e from the cosine rule),
+    evaluated directly with generous guard digits, equals the stable closed form away from
+    its 0/0 points."""
+    s = CASES[name]()
+    a, b, c, d, K = s.values(90)
+    for x in _points(s, 40)[2:5]:
+        with mpmath.workdps(80):
+            r = mpmath.sqrt(K)
+            A, B, C, D = (t * r for t in (a, b, c, d))
+            cos, sin, acos = mpmath.cos, mpmath.sin, mpmath.acos
+            E = acos(cos(A) * cos(D) + sin(A) * sin(D) * x)
+            printed = cos(acos((cos(C) - cos(B) * cos(E)) / (sin(B) * sin(E)))
+                          + acos((cos(D) - cos(A) * cos(E)) / (sin(A) * sin(E))))
+        assert abs(s.gbar(x, 45) - printed) < 1e-40
+
+
+@pytest.mark.parametrize("args, K", [
+    ((0.5, 0.3, "0.5 + 1e-7", "0.3 - 1e-7"), 1),   # near-Moebius, alpha-end: beta, delta -> 0
+    ((0.5, 0.3, "0.499999", "0.300001"), 0),       # near-parallelogram, gamma-end
+    ((0.5, 0.3, 0.5, 0.3), 1),                     # Moebius: beta = delta -> 0 at x = -1
+    ((0.5, 0.3, 0.3, 0.5), 1),                     # kite, gamma-end
+    ((1.2, 0.5, "1.19999", "0.50001"), "0.5"),
+])
+def test_angles_full_relative_accuracy_near_zero_and_pi(args, K):
+    """Float64 angles keep ~15 relative digits also where beta, delta -> 0 (second compact
+    state approached) and gamma -> pi; the 50-digit angles agree with the reference."""
+    s = Slit(*args, K=K)
+    lo = s.domain()[0]
+    for x in (lo, lo + 1e-12, lo + 1e-6, 0.5 * (lo + 1), 1 - 1e-9):
+        m = s.angles(x, 50)
+        f = s.angles(x)
+        for fi, mi in zip(f, m):
+            assert abs(fi - float(mi)) <= 1e-14 * float(mi), (x, f, m)
+        if x > lo:
+            with mpmath.workdps(70):
+                ref = reference_angles(*s.values(70), mpmath.acos(x), dps=45)
+            for mi, ri in zip(m, ref):
+                assert abs(mi - ri) < 1e-35 * (1 + abs(ri)), (x, m, ref)
+
+
+@pytest.mark.parametrize("name", ["general", "kite", "gamma-end", "planar", "big-K", "near-pi",
+                                  "thin"])
+def test_gbar_inverse_round_trip(name):
+    """gbar_inverse (closed-form quadratic start + bracketed Newton) inverts gbar: at 40
+    digits x is recovered to its rounding (u = 1 - x to ~1e-38 relative on top); in float64
+    gbar(x') = y to 4e-16."""
+    s = CASES[name]()
+    lo = s.domain()[0]
+    with mpmath.workdps(60):
+        for x in _points(s, 60)[1:]:
+            y = s.gbar(x, 60)
+            xi = s.gbar_inverse(y, 40)
+            # x is returned rounded to 40 digits: 1e-40 |x| on top of ~1e-38 in u
+            assert abs(xi - x) <= 1e-39 * abs(x) + 1e-37 * (1 - x), (name, x, xi)
+    for x in (1.0, 0.5 * (1 + lo), lo + 1e-6 * (1 - lo)):
+        y = s.gbar(x)
+        assert abs(s.gbar(s.gbar_inverse(y)) - y) <= 4e-16
+    assert s.gbar_inverse(-1.0) == 1.0
+
+
+def test_gbar_inverse_mobius_and_bad_input():
+    s = Slit(0.5, 0.3, 0.5, 0.3, K=1)
+    x = mpmath.mpf("-0.3")
+    with mpmath.workdps(40):
+        assert abs(s.gbar_inverse(s.gbar(x, 40), 40) - x) < 1e-38
+    g = CASES["gamma-end"]()
+    y_top = g.gbar(g.domain()[0])
+    with pytest.raises(ValueError, match="outside the range"):
+        g.gbar_inverse(y_top + 1e-6)
+    with pytest.raises(ValueError, match="outside the range"):
+        g.gbar_inverse(-1.0 - 1e-6)

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 
-import strategies as S
+import tests.strategies as S
 from numeric.check import ref_slit
 from numeric.loop import Loop
 from numeric.mobius import mobius_loop
@@ -75,6 +75,34 @@ def test_slit_methods_reject_x_outside_feasible_domain(method):
 def test_slit_methods_reject_bad_dps(method, dps):
     with pytest.raises(ValueError, match="dps"):
         getattr(_slit(), method)(0.25, dps=dps)
+
+
+@pytest.mark.parametrize("y", [1.5, -1.5, 0.99, float("nan")])
+@pytest.mark.parametrize("dps", [None, 30])
+def test_gbar_inverse_rejects_y_outside_range(y, dps):
+    # gbar maps the domain onto [-1, gbar(x_min)] = [-1, 0.8685...] for this slit
+    with pytest.raises(ValueError, match=r"y = cos\(beta\)"):
+        _slit().gbar_inverse(y, dps=dps)
+
+
+@pytest.mark.parametrize("dps", BAD_DPS)
+def test_other_slit_and_loop_methods_reject_bad_dps(dps):
+    s, loop = _slit(), _loop()
+    for call in (lambda: s.slope_at_compact(dps=dps), lambda: s.values(dps=dps),
+                 lambda: s.gbar_inverse(-0.5, dps=dps),
+                 lambda: loop.slope_at_compact(dps=dps),
+                 lambda: __import__("numeric.mobius", fromlist=["x"]).mobius_pq(
+                     [(0.5, 0.375)] * 4, 1, dps=dps)):
+        with pytest.raises(ValueError, match="dps"):
+            call()
+
+
+@pytest.mark.xfail(strict=False, reason="Slit.coefficients does not call check_dps: "
+                   "dps='50' raises TypeError (str + int), not ValueError; reported to the lead")
+def test_slit_coefficients_rejects_bad_dps():
+    for dps in BAD_DPS:
+        with pytest.raises(ValueError, match="dps"):
+            _slit().coefficients(dps=dps)
 
 
 @pytest.mark.parametrize("dps", BAD_DPS)
@@ -156,6 +184,10 @@ def _every_public_call():
             (f"Slit.gbar_second dps={dps}", lambda d=dps: s.gbar_second(-0.5, dps=d)),
             (f"Slit.angles dps={dps}", lambda d=dps: s.angles(0.25, dps=d)),
             (f"Slit.domain dps={dps}", lambda d=dps: s.domain(dps=d)),
+            (f"Slit.gbar_inverse dps={dps}", lambda d=dps: s.gbar_inverse(-0.5, dps=d)),
+            (f"Slit.slope_at_compact dps={dps}", lambda d=dps: s.slope_at_compact(dps=d)),
+            (f"Slit.values dps={dps}", lambda d=dps: s.values(dps=d)),
+            (f"Loop.slope_at_compact dps={dps}", lambda d=dps: loop.slope_at_compact(dps=d)),
             (f"Loop() dps={dps}", lambda d=dps: loop(0.1, dps=d)),
             (f"Loop.derivative dps={dps}", lambda d=dps: loop.derivative(-1.0, 2, dps=d)),
             (f"Loop.domain dps={dps}", lambda d=dps: loop.domain(dps=d)),
@@ -227,7 +259,7 @@ def test_threads_at_15_and_100_digits_get_sequential_results():
 
 # ---------------------------------------------------------------------------- corners
 @settings(max_examples=25, deadline=None)
-@given(S.slit_points(kinds=("zero",)))
+@given(S.slit_points(kinds=("zero",), shapes=[k for k in S.SHAPE_KINDS if k != "near_pi"]))
 def test_K_to_zero_is_continuous_with_planar_input(p):
     """gbar at K = 1e-30/(a+b)^2 differs from K = 0 by O(K (a+b)^2) = 1e-30."""
     planar = Slit(*p.slit.sides, K=0)
@@ -237,7 +269,10 @@ def test_K_to_zero_is_continuous_with_planar_input(p):
     with mpmath.workdps(40):
         assert abs(lo_p - lo_t) < mpmath.mpf(10) ** -25
         x = max(mpmath.mpf(p.x), lo_p, lo_t)
+    assert p.slit.K == 0
     for m in ("gbar", "gbar_prime"):
+        if m == "gbar_prime" and x == max(lo_p, lo_t):
+            continue  # gbar' is infinite at the gamma = pi end
         vp = getattr(planar, m)(x, dps=40)
         vt = getattr(tiny, m)(x, dps=40)
         with mpmath.workdps(40):
@@ -284,3 +319,47 @@ def test_near_the_curvature_bound_values_are_finite():
         for m in ("gbar", "gbar_prime", "gbar_second"):
             v = getattr(s, m)(x)
             assert math.isfinite(v), (m, x)
+
+
+# ---------------------------------------------------------------------------- generators
+def test_generators_reach_every_corner_with_valid_slits():
+    """tests/strategies.py: exact closure, (a+b) sqrt K < pi, x feasible, every corner tag."""
+    pts = S.random_slit_points(90, seed=0)
+    tags = [p.tag.split("/") for p in pts]
+    assert {t[0] for t in tags} == set(S.SHAPE_KINDS)
+    assert {t[1] for t in tags} == {f"K-{k}" for k in S.K_KINDS}
+    assert {t[2] for t in tags} == {f"x-{k}" for k in S.X_KINDS}
+    # scaled perimeter (a+b) sqrt(K) down to 1e-15, and within 1e-12 (relative) of pi
+    scaled = [(p.slit.a + p.slit.b) * math.sqrt(p.slit.K) for p in pts if p.slit.K]
+    assert min(scaled) <= 1.01e-15 and max(scaled) >= math.pi * (1 - 1e-10)
+    for p in pts:
+        a, b, c, d, K = p.slit.args
+        assert a + b == c + d and min(a, b, c, d) > 0
+        s = Slit(a, b, c, d, K=K)
+        assert not s.snapped
+        lo, hi = s.domain(dps=40)
+        with mpmath.workdps(40):
+            assert lo <= p.x <= hi, p
+        if K:
+            assert (a + b) * math.sqrt(K) < math.pi
+    # Moebius / kite / rhombus shapes really are what they say
+    for p in pts:
+        sh, (a, b, c, d) = p.tag.split("/")[0], p.slit.sides
+        if sh == "mobius":
+            assert (a, b) == (c, d)
+        if sh == "kite":
+            assert (a, b) == (d, c)
+        if sh == "rhombus":
+            assert a == b == c == d
+
+
+def test_loop_generators_give_feasible_points_and_two_state_loops():
+    for lp in S.random_loop_points(6, seed=1):
+        assert len({s.K for s in lp.loop.slits}) == 1
+        cr = S.loop_cr(lp.loop.slits)
+        with mpmath.workdps(40):
+            assert -1 <= lp.x <= cr
+        assert S.feasible_loop(lp.loop.slits, lp.x)
+    for lc in S.random_compatible_loops(2, seed=0):
+        states = Loop([Slit(*s.sides, K=s.K) for s in lc.slits]).compatible_states()
+        assert len(states) == 2 and states[0] == -1.0

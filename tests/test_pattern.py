@@ -81,6 +81,9 @@ def test_cut_ratios_and_great_circles_in_3d(M, N, K):
         assert arc(F2, X1, K) + arc(X1, F1, K) == pytest.approx(lt, rel=1e-13)
         assert arc(F2, X2, K) + arc(X2, F1, K) == pytest.approx(lt, rel=1e-13)
     assert t.great_circle_residual() < 1e-14
+    # the SM's printed system with its own indices (eq:supp-sp-EqSys-1/2, EqSysBC)
+    f_tilde, f_hat = t.sm_residuals()
+    assert f_tilde < 1e-12 and f_hat < 1e-14
 
 
 def test_dps50_residual_and_ratios():
@@ -116,6 +119,14 @@ def test_small_K_is_continuous():
     t2 = Tessellation.square(4, 4, 1.0, 1e-30, kb=0.35, kd=0.45)
     assert np.max(np.abs(t1.G - t0.G)) < 1e-9
     assert np.max(np.abs(t2.G - t0.G)) < 1e-15
+
+
+def test_doctests():
+    import doctest
+
+    import numeric.pattern
+
+    assert doctest.testmod(numeric.pattern).failed == 0
 
 
 @pytest.mark.parametrize("kw", [dict(kb=0.0), dict(kb=1.0), dict(kb=0.4, kd=1.2),
@@ -159,6 +170,17 @@ def test_contract_hinges(M, N):
         assert abs(i1 - i2) + abs(j1 - j2) == 1
         pairs.add(frozenset((pa, pb)))
     assert len(pairs) == len(H)
+    # corners that coincide without being a hinge: the free cuts reaching the boundary
+    flat = C.reshape(-1, 3)
+    hinge_corners = {4 * p + c for h in H for p, c in h}
+    coincide = {(a, b) for a in range(len(flat)) for b in range(a + 1, len(flat))
+                if np.allclose(flat[a], flat[b], atol=1e-14) and a // 4 != b // 4}
+    loose = {(a, b) for a, b in coincide if not (a in hinge_corners and b in hinge_corners
+                                                   and frozenset((a // 4, b // 4)) in pairs)}
+    # every boundary node that is not a hinge and not a square corner joins two panels
+    n_boundary_nodes = 2 * (M - 1) + 2 * (N - 1)
+    n_boundary_hinges = sum(1 for (pa, ca), _ in H if _is_boundary(t, pa, ca))
+    assert len(loose) == n_boundary_nodes - n_boundary_hinges
     # panels are counter-clockwise seen from outside (normal +x)
     for q in C:
         n = np.cross(q[1] - q[0], q[3] - q[0])
@@ -168,6 +190,12 @@ def test_contract_hinges(M, N):
     assert fa == xa and fb != fa
     # X1 of the omega slit is the hinge of its two panels (a side, b side)
     assert frozenset((fa, fb)) in pairs
+
+
+def _is_boundary(t, panel, corner):
+    i, j = t.panel_ids[panel]
+    p, q = [(i - 1, j - 1), (i, j - 1), (i, j), (i - 1, j)][corner]
+    return p in (0, t.M) or q in (0, t.N)
 
 
 def test_json_obj_and_png(tmp_path):
@@ -206,3 +234,34 @@ def test_cli(tmp_path, capsys):
     assert main(["pattern", "--M", "3", "--N", "3", "--side", "1", "--kb", "1.5"]) == 1
     err = capsys.readouterr().err
     assert "(0, 1)" in err
+    assert main(["design", "--M", "3", "--N", "3", "--side", "pi/3", "--kb", "0.4",
+                 "--cos-omega-star", "0", "--out", str(tmp_path / "s.json"), "--states"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["constraint_residual"] < 1e-10
+    assert info["compatible_states"] == pytest.approx([-1, 0], abs=1e-9)
+    validate_json((tmp_path / "s.json").read_text())
+
+
+@pytest.mark.slow
+def test_50x50_pattern_and_deploy():
+    t = Tessellation.square(50, 50, 1.2, 1, kb=0.4, kd=0.42)
+    assert t.residual < 1e-13
+    kb, kd = t.cut_ratios(measured=True)
+    assert np.max(np.abs(kb - 0.4)) < 1e-12 and np.max(np.abs(kd - 0.42)) < 1e-12
+    cfg = t.deploy(-0.999)
+    C0, C = t.corners(), cfg.corners
+    i, j = np.triu_indices(4, 1)
+    assert np.max(np.abs(np.linalg.norm(C[:, i] - C[:, j], axis=-1)
+                        - np.linalg.norm(C0[:, i] - C0[:, j], axis=-1))) < 1e-12
+    assert t.compatible_states() == [-1.0]
+
+
+def test_bench_rows_quick():
+    from numeric.bench_pattern import rows
+
+    out = rows(quick=True)
+    tasks = {r["task"] for r in out}
+    assert {"pattern solve", "dense baseline", "compatible states", "fit"} <= tasks
+    for r in out:
+        if r["task"] == "dense baseline":
+            assert r["residual"] < 1e-12 and r["speedup"] > 0

@@ -55,3 +55,10 @@ def test_threads_do_not_share_precision():
 def test_bad_dps(bad):
     with pytest.raises(ValueError):
         check_dps(bad)
+
+
+def test_fraction_input_is_exact():
+    from fractions import Fraction
+    with working(60) as ctx:
+        v = to_ctx(ctx, Fraction(1, 3))
+        assert abs(3 * v - 1) < ctx.mpf(10) ** -70
