@@ -403,6 +403,22 @@ def _available(module, attr=None):
     return True, ""
 
 
+def _sym_num_row(label, what, sym, num):
+    """A :class:`Row` and whether its symbolic and numeric sides are importable; ``sym`` and
+    ``num`` are ``(module, attribute)``.  A missing side is noted; both missing: unavailable."""
+    row = Row(label, what)
+    sym_ok, sym_why = _available(*sym)
+    num_ok, num_why = _available(*num)
+    if not (sym_ok or num_ok):
+        row.available, row.unavailable_reason = False, f"{sym_why}; {num_why}"
+    else:
+        if not sym_ok:
+            row.notes.append(f"sym: {sym_why}")
+        if not num_ok:
+            row.notes.append(f"num: {num_why}")
+    return row, sym_ok, num_ok
+
+
 # ----------------------------------------------------------------------------------------
 # The formulas
 # ----------------------------------------------------------------------------------------
@@ -412,16 +428,10 @@ _SLIT_METHODS = {0: "gbar", 1: "gbar_prime", 2: "gbar_second"}
 
 def _slit_row(label, what, n, points, dps, compact):
     """gbar and its derivatives: sym (sqk_symbolic.loop), ref, num (Slit)."""
-    row = Row(label, what)
-    sym_ok, sym_why = _available("sqk_symbolic.loop", _SLIT_METHODS[n])
-    num_ok, num_why = _available("numeric.slit", "Slit")
-    if not (sym_ok or num_ok):
-        row.available, row.unavailable_reason = False, f"{sym_why}; {num_why}"
+    row, sym_ok, num_ok = _sym_num_row(label, what, ("sqk_symbolic.loop", _SLIT_METHODS[n]),
+                                       ("numeric.slit", "Slit"))
+    if not row.available:
         return row
-    if not sym_ok:
-        row.notes.append(f"sym: {sym_why}")
-    if not num_ok:
-        row.notes.append(f"num: {num_why}")
     floor = 1 if n == 0 else 0
     for p in points:
         s, x, tag = p.slit, p.x, p.tag
@@ -535,16 +545,11 @@ def _chain_sym(slits, x, n, dps):
 
 
 def _loop_row(label, what, n, lpoints, dps, compact):
-    row = Row(label, what)
-    sym_ok, sym_why = _available("sqk_symbolic.loop", "loop_function" if n == 0 else "gbar_prime")
-    num_ok, num_why = _available("numeric.loop", "Loop")
-    if not (sym_ok or num_ok):
-        row.available, row.unavailable_reason = False, f"{sym_why}; {num_why}"
+    row, sym_ok, num_ok = _sym_num_row(
+        label, what, ("sqk_symbolic.loop", "loop_function" if n == 0 else "gbar_prime"),
+        ("numeric.loop", "Loop"))
+    if not row.available:
         return row
-    if not sym_ok:
-        row.notes.append(f"sym: {sym_why}")
-    if not num_ok:
-        row.notes.append(f"num: {num_why}")
     floor = 1 if n == 0 else 0
     for p in lpoints:
         slits, x, tag = p.loop.slits, p.x, p.tag
@@ -578,15 +583,11 @@ def _loop_row(label, what, n, lpoints, dps, compact):
 
 
 def _mobius_row(mpoints, dps):
-    row = Row("eq:sp-para-loop", "Moebius loop g^e (a=c, b=d)")
-    sym_ok, sym_why = _available("sqk_symbolic.mobius", "mobius_loop")
-    num_ok, num_why = _available("numeric.mobius", "mobius_loop")
-    if not (sym_ok or num_ok):
-        row.available, row.unavailable_reason = False, f"{sym_why}; {num_why}"
+    row, sym_ok, num_ok = _sym_num_row("eq:sp-para-loop", "Moebius loop g^e (a=c, b=d)",
+                                       ("sqk_symbolic.mobius", "mobius_loop"),
+                                       ("numeric.mobius", "mobius_loop"))
+    if not row.available:
         return row
-    for why, ok in ((sym_why, sym_ok), (num_why, num_ok)):
-        if not ok:
-            row.notes.append(why)
     for p in mpoints:
         slits, x, tag, K = p.loop.slits, p.x, p.tag, p.loop.K
         pairs = [(s.a, s.b) for s in slits]
@@ -617,11 +618,11 @@ def _sym_mobius_map():
 def _mobius_slit_row(mpoints, dps):
     """eq:gei / eq:sp-gei-para: one Moebius slit maps cos(beta_{i+1}) = y to
     g^e_i(y) = gbar(-y) (eq:supp-sp-gi) -- sym: sqk_symbolic.mobius.mobius_map."""
-    row = Row("eq:sp-gei-para", "one Moebius slit g^e_i(y) = gbar(-y; a, b, a, b)")
-    sym_ok, sym_why = _available("sqk_symbolic.mobius", "mobius_map")
-    num_ok, num_why = _available("numeric.slit", "Slit")
-    if not (sym_ok or num_ok):
-        row.available, row.unavailable_reason = False, f"{sym_why}; {num_why}"
+    row, sym_ok, num_ok = _sym_num_row("eq:sp-gei-para",
+                                       "one Moebius slit g^e_i(y) = gbar(-y; a, b, a, b)",
+                                       ("sqk_symbolic.mobius", "mobius_map"),
+                                       ("numeric.slit", "Slit"))
+    if not row.available:
         return row
     for p in mpoints:
         for i, s in enumerate(p.loop.slits):

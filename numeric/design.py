@@ -66,7 +66,12 @@ def design(tess, cos_omega_star, kbar=None, maxiter=200, ftol=1e-12, bounds=(0.0
     """
     from scipy.optimize import minimize
 
-    x_star = float(cos_omega_star)
+    from .slit import real_input_float
+
+    try:
+        x_star = float(real_input_float(cos_omega_star, "cos(omega*)", "(-1, 1]"))
+    except ValueError as exc:
+        raise DesignError(str(exc)) from None
     if not (math.isfinite(x_star) and -1 < x_star <= 1):
         raise DesignError(f"cos(omega*) must lie in (-1, 1], got {cos_omega_star!r}")
     if tess.M < 3 or tess.N < 3:

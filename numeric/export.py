@@ -49,11 +49,16 @@ def configuration_json(config):
                            config.corners, config.max_residual))
 
 
-def validate_json(text):
-    """Check a JSON export against the schema; returns the parsed object or raises ValueError."""
+def validate_json(text, extensions=False):
+    """Check a JSON export against the schema; returns the parsed object or raises ValueError.
+
+    ``extensions=True`` accepts extra keys beside the schema's (the energy exports add
+    ``energy``, ``spring_length``, ``springs`` and per-panel ``rest_corners``); the schema's
+    own keys are always required and checked.
+    """
     doc = json.loads(text)
     keys = {"K", "M", "N", "side", "cos_omega", "panels", "residual"}
-    if set(doc) != keys:
+    if not keys <= set(doc) or (not extensions and set(doc) != keys):
         raise ValueError(f"keys {sorted(doc)} != {sorted(keys)}")
     for k in ("K", "side", "residual"):
         if not isinstance(doc[k], float):
@@ -67,7 +72,9 @@ def validate_json(text):
         raise ValueError("there must be M*N panels")
     K = doc["K"]
     for p in doc["panels"]:
-        if set(p) != {"id", "corners"} or len(p["id"]) != 2 or len(p["corners"]) != 4:
+        pkeys = set(p)
+        if (not {"id", "corners"} <= pkeys or (not extensions and pkeys != {"id", "corners"})
+                or len(p["id"]) != 2 or len(p["corners"]) != 4):
             raise ValueError(f"bad panel entry {p}")
         for c in p["corners"]:
             if len(c) != 3 or not all(isinstance(v, float) for v in c):

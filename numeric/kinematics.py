@@ -146,54 +146,37 @@ class _Num:
             self.conv = lambda x: to_ctx(ctx, x)
 
 
+def _real_or_domain_error(value, name, allowed):
+    """``value`` as a float; not a finite real number -> DeploymentDomainError naming it."""
+    from .slit import real_input_float
+
+    try:
+        return float(real_input_float(value, name, allowed))
+    except ValueError as exc:
+        raise DeploymentDomainError(str(exc)) from None
+
+
 def _invert_gbar(slit, y, dps):
-    """x in the domain of ``slit`` with slit.gbar(x) = y (gbar is strictly decreasing)."""
+    """x in the domain of ``slit`` with slit.gbar(x) = y (gbar is strictly decreasing).
+
+    Uses :meth:`numeric.slit.Slit.gbar_inverse` (closed-form start + bracketed Newton); a
+    propagated y that overshoots the range [-1, gbar(x_min)] by rounding (up to 1e-13
+    relative, the tolerance of the deployment chain) is clamped onto it first."""
     if y == -1:
         # compact state: exact (x = 1 - eps would give alpha = sqrt(2 eps))
         return 1.0 if dps is None else result(_mpf(1), dps + 8)
-    lo, hi = slit.domain(None)
+    lo, _hi = slit.domain(None)
     yf = float(y)
     glo = float(slit.gbar(lo))
     if yf < -1 - 1e-15 or yf > glo + 1e-13 * (1 + abs(glo)):
         raise DeploymentDomainError(f"cos(beta) = {yf} not reachable by {slit!r}")
-    # float: bisection + Newton (monotone)
-    a, b = lo, hi
-    x = 0.5 * (a + b)
-    for _ in range(200):
-        fx = float(slit.gbar(x)) - yf
-        if fx > 0:
-            a = x
-        else:
-            b = x
-        dp = float(slit.gbar_prime(x))
-        xn = x - fx / dp if math.isfinite(dp) and dp != 0 else 0.5 * (a + b)
-        if not (a < xn < b):
-            xn = 0.5 * (a + b)
-        if abs(xn - x) <= 4e-16 * (1 + abs(x)) or b - a <= 4e-16:
-            x = xn
-            break
-        x = xn
-    x = min(max(x, lo), hi)
     if dps is None:
-        return x
-    with working(dps) as ctx:
-        xv = ctx.mpf(x)
+        return float(slit.gbar_inverse(min(max(yf, -1.0), glo)))
+    with working(dps + 8) as ctx:
         yv = to_ctx(ctx, y)
-        lo_m = to_ctx(ctx, slit.domain(dps + 10)[0])
-        for _ in range(dps // 4 + 20):
-            fx = to_ctx(ctx, slit.gbar(xv, dps + 10)) - yv
-            dp = to_ctx(ctx, slit.gbar_prime(xv, dps + 10))
-            if not ctx.isfinite(dp) or dp == 0:
-                break
-            step = fx / dp
-            xv = xv - step
-            if xv > 1:
-                xv = ctx.one
-            if xv < lo_m:
-                xv = lo_m
-            if abs(step) < ctx.mpf(10) ** (-dps - 8):
-                break
-        return result(xv, dps + 8)
+        top = to_ctx(ctx, slit.gbar(slit.domain(dps + 8)[0], dps + 8))
+        yv = min(max(yv, -ctx.one), top)
+        return slit.gbar_inverse(result(yv, dps + 8), dps + 8)
 
 
 def _state_from(tess, node, role, cos_theta, dps):
@@ -427,7 +410,7 @@ def deploy(tess, cos_omega, dps=None):
     with at least that ``dps``) evaluates angles, rotations and residuals in mpmath.
     """
     check_dps(dps)
-    cf = float(cos_omega)
+    cf = _real_or_domain_error(cos_omega, "cos(omega)", "[-1, 1]")
     if not (math.isfinite(cf) and -1 <= cf <= 1):
         raise DeploymentDomainError(f"cos(omega) must lie in [-1, 1], got {cos_omega!r}")
     if dps is not None and (tess.dps is None or tess.dps < dps):

@@ -63,8 +63,9 @@ from mpmath import libmp
 
 from fractions import Fraction
 
-from .precision import check_dps, result, to_ctx, working
-from .slit import Slit, eval_exact, solve_increasing
+from .precision import check_dps, result, working
+from .slit import (Slit, real_input_float, real_input_mp, show_number,
+                   solve_increasing)
 
 __all__ = ["Loop", "FloppyLoopError"]
 
@@ -308,14 +309,15 @@ class Loop:
 
     # ------------------------------------------------------------------ inputs
     def _t_float(self, x):
-        xa = np.asarray(x, dtype=float)
         cr = self._cr_float()
+        xa = real_input_float(x, "x = cos(beta_1)",
+                              f"the feasible domain [-1, c_r = {show_number(cr)}] of the loop")
         hi = cr + 4 * np.finfo(float).eps * (1 + abs(cr))
         if xa.ndim == 0:
             xv = float(xa)
-            if not -1.0 <= xv <= hi:  # also rejects NaN
-                raise ValueError(f"x = cos(beta_1) = {xv!r} outside the feasible domain "
-                                 f"[-1, c_r = {cr!r}] of the loop")
+            if not -1.0 <= xv <= hi:
+                raise ValueError(f"x = cos(beta_1) = {show_number(xv)} outside the feasible "
+                                 f"domain [-1, c_r = {show_number(cr)}] of the loop")
             xv = min(xv, cr)
             return xv, 1.0 + xv, True
         if xa.size == 0:
@@ -323,17 +325,16 @@ class Loop:
         lo_v, hi_v = float(np.min(xa)), float(np.max(xa))
         if not (-1.0 <= lo_v and hi_v <= hi):  # NaN propagates into min/max
             bad = xa[~((xa >= -1.0) & (xa <= hi))].ravel()[0]
-            raise ValueError(f"x = cos(beta_1) = {bad!r} outside the feasible domain "
-                             f"[-1, c_r = {cr!r}] of the loop")
+            raise ValueError(f"x = cos(beta_1) = {show_number(bad)} outside the feasible "
+                             f"domain [-1, c_r = {show_number(cr)}] of the loop")
         if hi_v > cr:
             xa = np.minimum(xa, cr)
         return xa, 1.0 + xa, False
 
     def _t_mp(self, ctx, x, dps):
-        xv = eval_exact(ctx, x) if isinstance(x, Fraction) else to_ctx(ctx, x)
-        if not ctx.isfinite(xv):
-            raise ValueError("x = cos(beta_1) must be finite")
         cr = self._cr_ctx(ctx, dps)
+        xv = real_input_mp(ctx, x, "x = cos(beta_1)",
+                           f"the feasible domain [-1, c_r = {mpmath.nstr(cr, 12)}] of the loop")
         key = ("lim", ctx.prec, dps)
         lims = self._cache.get(key)
         if lims is None:

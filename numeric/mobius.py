@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .precision import check_dps, result, to_ctx, working
-from .slit import Slit, eval_exact
+from .precision import check_dps, result, working
+from .slit import Slit, eval_exact, real_input_float, real_input_mp, show_number
 
 __all__ = ["mobius_loop", "mobius_pq"]
 
@@ -95,15 +95,16 @@ def mobius_loop(pairs, K, x, dps=None):
     if dps is None:
         with working(17) as ctx:
             P, Q, D = (float(v) for v in _pq(ctx, slits))
-        xa = np.asarray(x, dtype=float)
-        if np.any(~np.isfinite(xa)) or np.any(xa < -1) or np.any(xa > 1):
-            raise ValueError("x = cos(beta_1) must lie in [-1, 1]")
+        xa = real_input_float(x, "x = cos(beta_1)", "[-1, 1]")
+        if np.any(xa < -1) or np.any(xa > 1):
+            bad = xa[(xa < -1) | (xa > 1)].ravel()[0]
+            raise ValueError(f"x = cos(beta_1) must lie in [-1, 1], got {show_number(bad)}")
         out = _eval(P, Q, D, xa, 1.0 + xa, 1.0 - xa, lambda c, p, q: np.where(c <= 0, p, q))
         return float(out) if out.ndim == 0 else out
     with working(dps) as ctx:
         P, Q, D = _pq(ctx, slits)
-        xv = to_ctx(ctx, x)
+        xv = real_input_mp(ctx, x, "x = cos(beta_1)", "[-1, 1]")
         if not -1 <= xv <= 1:
-            raise ValueError(f"x = cos(beta_1) must lie in [-1, 1], got {x!r}")
+            raise ValueError(f"x = cos(beta_1) must lie in [-1, 1], got {show_number(xv)}")
         return result(_eval(P, Q, D, xv, 1 + xv, 1 - xv, lambda c, p, q: p if c <= 0 else q),
                       dps)

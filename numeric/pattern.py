@@ -329,6 +329,16 @@ class _Layout:
 # ----------------------------------------------------------------------------------------
 # the tessellation
 # ----------------------------------------------------------------------------------------
+def _real_or_pattern_error(value, name, allowed):
+    """``value`` as a float; not a finite real number -> PatternError naming it."""
+    from .slit import real_input_float
+
+    try:
+        return float(real_input_float(value, name, allowed))
+    except ValueError as exc:
+        raise PatternError(str(exc)) from None
+
+
 def _ratio_grid(k, M, N, name):
     arr = np.asarray(k, dtype=float)
     if arr.ndim == 0:
@@ -396,8 +406,8 @@ class Tessellation:
             raise PatternError(f"M and N must be >= 2 (M or N = 2 is a strip), got {M} x {N}")
         if M * N > 250000:
             raise PatternError(f"pattern too large: {M} x {N} (at most 250000 panels)")
-        Kf = float(K)
-        sf = float(side)
+        Kf = _real_or_pattern_error(K, "K", "[0, inf)")
+        sf = _real_or_pattern_error(side, "side", "(0, pi/(2 sqrt(K)))")
         if not (math.isfinite(Kf) and Kf >= 0):
             raise PatternError(f"K must be a finite number >= 0, got {K!r}")
         if not (math.isfinite(sf) and sf > 0):
@@ -841,6 +851,12 @@ class Tessellation:
         from .design import design
 
         return design(self, cos_omega_star, **kw)
+
+    def energy_path(self, cos_omegas, model="multispring", dps=None, **kw):
+        """Energy along the deployment path (SM Sec. VI): see :func:`numeric.energy.energy_path`."""
+        from .energy import energy_path
+
+        return energy_path(self, cos_omegas, model=model, dps=dps, **kw)
 
     def to_json(self):
         from .export import pattern_json

@@ -104,7 +104,8 @@ from mpmath import libmp
 
 from .precision import GUARD_DIGITS, bits, check_dps, result, to_ctx, working
 
-__all__ = ["Slit", "SlitCoefficients", "exact_number", "eval_exact", "solve_increasing"]
+__all__ = ["Slit", "SlitCoefficients", "exact_number", "eval_exact", "solve_increasing",
+           "real_input_float", "real_input_mp", "show_number"]
 
 #: closure a+b-c-d of float input up to this many ulps of a+b is treated as rounding
 SNAP_ULPS = 8
@@ -176,6 +177,65 @@ def eval_exact(ctx, value):
             return ctx.mpf(value.numerator)
         return ctx.mpf(value.numerator) / value.denominator
     return to_ctx(ctx, value)
+
+
+def show_number(v) -> str:
+    """A number as a user reads it in an error message (no ``np.float64(...)`` reprs)."""
+    if hasattr(v, "_mpf_"):
+        return mpmath.nstr(v, 12)
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
+        return str(int(v))
+    return repr(v)
+
+
+def _not_real(name, value, allowed):
+    if value is None or isinstance(value, (bool, np.bool_)):
+        shown = repr(value)
+    elif isinstance(value, str):
+        shown = f"the text {value!r}"
+    elif hasattr(value, "_mpf_") or isinstance(value, (int, float, np.number)) \
+            and not isinstance(value, (complex, np.complexfloating)):
+        shown = show_number(value)
+    else:
+        shown = f"{value!r} (a {type(value).__name__})"
+    return ValueError(f"{name} must be a finite real number in {allowed}, got {shown}")
+
+
+def real_input_float(x, name, allowed):
+    """``x`` as a float64 numpy array, or ValueError naming ``name`` and the ``allowed`` range.
+
+    Rejects None, bools, non-numeric strings, complex numbers and NaN/inf (never a silent NaN).
+    """
+    if x is None or isinstance(x, (bool, np.bool_, complex)):
+        raise _not_real(name, x, allowed)
+    try:
+        xa = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise _not_real(name, x, allowed) from None
+    if not np.all(np.isfinite(xa)):
+        bad = xa[~np.isfinite(xa)].ravel()[0]
+        raise ValueError(f"{name} must be a finite real number in {allowed}, "
+                         f"got {show_number(bad)}")
+    return xa
+
+
+def real_input_mp(ctx, x, name, allowed):
+    """``x`` converted to the mpmath context ``ctx`` (exact input keeps all its digits), or
+    ValueError naming ``name`` and the ``allowed`` range (None, bools, text that is not a
+    number, complex numbers, NaN/inf)."""
+    if isinstance(x, Fraction):
+        return eval_exact(ctx, x)
+    if x is None or isinstance(x, (bool, np.bool_, complex)) or hasattr(x, "_mpc_"):
+        raise _not_real(name, x, allowed)
+    try:
+        xv = to_ctx(ctx, x)
+    except (TypeError, ValueError):
+        raise _not_real(name, x, allowed) from None
+    if not hasattr(xv, "_mpf_") or not ctx.isfinite(xv):
+        raise _not_real(name, x, allowed)
+    return xv
 
 
 def _exact_add(*terms):
@@ -389,6 +449,7 @@ class Slit:
     def coefficients(self, dps=None, ctx=None):
         """:class:`SlitCoefficients` at ``dps`` (floats for None).  With ``ctx`` (an mpmath
         context from :func:`numeric.precision.working`) values are mpf of that context."""
+        check_dps(dps)
         if ctx is not None:
             okey = ("obj", id(ctx), ctx.prec, self._force_general)
             hit = self._cache.get(okey)
@@ -587,16 +648,15 @@ class Slit:
         return self.gbar_prime(1, dps)
 
     def _u_float(self, x):
-        x = np.asarray(x, dtype=float)
-        if not np.all(np.isfinite(x)):
-            raise ValueError("x = cos(alpha) must be finite")
         cf = self.coefficients(None)
         lo = 1.0 - cf.U
+        x = real_input_float(x, "x = cos(alpha)",
+                             f"the feasible domain [{show_number(lo)}, 1] of {self!r}")
         tol = 4 * np.finfo(float).eps
         if np.any(x > 1.0) or np.any(x < lo - tol * (1 + abs(lo))):
             bad = x[(x > 1.0) | (x < lo - tol * (1 + abs(lo)))].ravel()[0]
-            raise ValueError(f"x = cos(alpha) = {bad!r} outside the feasible domain "
-                             f"[{lo!r}, 1] of {self!r} (no convex void there)")
+            raise ValueError(f"x = cos(alpha) = {show_number(bad)} outside the feasible domain "
+                             f"[{show_number(lo)}, 1] of {self!r} (no convex void there)")
         x = np.maximum(x, lo)
         u, v = 1.0 - x, 1.0 + x
         dU = np.maximum((cf.Uq1 + x) + cf.Uq1_lo, 0.0)  # = Uq - u without rounding 1 - x
@@ -605,11 +665,10 @@ class Slit:
         return cf, u, v, dU
 
     def _u_mp(self, ctx, x, dps):
-        xv = to_ctx(ctx, x) if not isinstance(x, Fraction) else eval_exact(ctx, x)
-        if not ctx.isfinite(xv):
-            raise ValueError("x = cos(alpha) must be finite")
         cf = self.coefficients(ctx=ctx)
         lo = 1 - cf.U
+        xv = real_input_mp(ctx, x, "x = cos(alpha)",
+                           f"the feasible domain [{mpmath.nstr(lo, 12)}, 1] of {self!r}")
         tol = ctx.mpf(10) ** (-dps) * 4
         if isinstance(x, (float, np.floating)):
             tol = max(tol, ctx.mpf(2) ** -51)
@@ -761,9 +820,10 @@ class Slit:
         check_dps(dps)
         with working(17 if dps is None else dps) as ctx:
             cf = self.coefficients(ctx=ctx)
-            yv = eval_exact(ctx, y) if isinstance(y, Fraction) else to_ctx(ctx, y)
             lo = 1 - cf.U
             y_hi = self._w_mp(ctx, cf, cf.U) - 1
+            yv = real_input_mp(ctx, y, "y = cos(beta)",
+                               f"the range [-1, {mpmath.nstr(y_hi, 12)}] of gbar on the domain")
             tol = ctx.mpf(10) ** (-(17 if dps is None else dps)) * 4
             if dps is None or isinstance(y, (float, np.floating)):
                 tol = max(tol, ctx.mpf(2) ** -50)

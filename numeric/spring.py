@@ -36,6 +36,7 @@ from fractions import Fraction
 import numpy as np
 
 from .precision import check_dps, result, to_ctx, working
+from .slit import real_input_float, real_input_mp
 
 __all__ = ["single_spring_energy", "spring_elongation", "alpha1_hat", "spring_state"]
 
@@ -219,12 +220,12 @@ def _evaluate(slits, x, dps, K, keys, k_s=1):
     dps = check_dps(dps)
     slits = _unpack(slits, K)
     if dps is None:
-        st = _state_ctx(_Float, slits, float(x))
+        st = _state_ctx(_Float, slits, float(real_input_float(x, "x = cos(beta_1)", "[-1, 1]")))
         st["energy"] = float(k_s) * st["elongation"] ** 2 / 2
         return tuple(st[k] for k in keys)
     with working(dps) as ctx:
         ctx.prec += int(3.33 * _extra_digits(ctx, [[_conv(ctx, v) for v in s] for s in slits]))
-        st = _state_ctx(ctx, slits, to_ctx(ctx, x))
+        st = _state_ctx(ctx, slits, real_input_mp(ctx, x, "x = cos(beta_1)", "[-1, 1]"))
         st["energy"] = _conv(ctx, k_s) * st["elongation"] ** 2 / 2
         return tuple(result(st[k], dps) for k in keys)
 

@@ -106,11 +106,15 @@ def _numeric():
                 cr = [P[1] * Q[2] - P[2] * Q[1], P[2] * Q[0] - P[0] * Q[2], P[0] * Q[1] - P[1] * Q[0]]
                 side = mpmath.atan2(mpmath.sqrt(sum(v * v for v in cr)), sum(P[i] * Q[i] for i in range(3)))
                 worst_side = max(worst_side, abs(side - s))
-    return checked(
-        f"numeric: {len(ss)} side lengths s/pi in {ss}, 40 digits, two-triangle Oosterom-Strackee area",
+    lines = [
         f"  max |area(corners) - 4 atan(sin^2(s/2) sqrt(sec s))| = {mpmath.nstr(worst_area, 3)}",
         f"  max |side(corners) - s| = {mpmath.nstr(worst_side, 3)}",
-    )
+    ]
+    # 40-digit evaluation; s/pi = 0.49 (sec s ~ 32) costs about two digits
+    good = worst_area < mpmath.mpf(10) ** -35 and worst_side < mpmath.mpf(10) ** -35
+    return (checked if good else failed)(
+        f"numeric: {len(ss)} side lengths s/pi in {ss}, 40 digits, two-triangle Oosterom-Strackee "
+        "area; agreement required to 1e-35", *lines)
 
 
 @LEMMA.step("area.dome", equation=None,

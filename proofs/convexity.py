@@ -31,7 +31,8 @@ def _E():
     return ellipse
 
 
-def _red_line(label, red):
+def red_line(label, red):
+    """One printed line for a reduction result ``(terms, remainder, denominator)``."""
     nterms, rem, den = red
     if nterms == 0:
         return f"  {label}: expands to 0 directly (no relation needed)"
@@ -63,27 +64,41 @@ def _t1_eq_t2_example():
             Ls = mpmath.mpf(L)
             Ns.append(t[0] * mpmath.cos(Ls)**2 + t[1] * mpmath.sin(Ls)**2)
         NF = t[0] * mpmath.cos(mpmath.mpf("0.6"))**2 + t[1] * mpmath.sin(mpmath.mpf("0.6"))**2
+        tiny = mpmath.mpf(10) ** -25
+        separates = abs(t[0] - t[1]) < tiny and all(abs(n - NF) < tiny for n in Ns)
         return (mpmath.nstr(th2, 15), mpmath.nstr(t[0], 15), mpmath.nstr(t[1], 15),
-                [mpmath.nstr(n, 15) for n in Ns], mpmath.nstr(NF, 15))
+                [mpmath.nstr(n, 15) for n in Ns], mpmath.nstr(NF, 15), separates)
 
 
-def _record(step_id):
-    def deco(func):
-        def run():
-            out = func()
-            _STATUS[step_id] = out.status
-            return out
-        run.__name__ = func.__name__
-        return run
-    return deco
+def step_registry(lemma, statuses):
+    """``(step, run_one)`` for ``lemma``: ``step`` registers a step that records its status in
+    ``statuses``; ``run_one(id)`` returns a step's status, running it first if needed (steps
+    that cite other steps use it, so the citation is the step's real outcome)."""
+    def step(step_id, *, equation, claim):
+        def deco(func):
+            def run():
+                out = func()
+                statuses[step_id] = out.status
+                return out
+            run.__name__ = func.__name__
+            lemma.step(step_id, equation=equation, claim=claim)(run)
+            return run
+        return deco
+
+    def run_one(step_id):
+        if step_id not in statuses:
+            for s in lemma.steps:
+                if s.id == step_id:
+                    try:
+                        s.func()
+                    except Exception:
+                        statuses[step_id] = "failed"
+        return statuses.get(step_id, "failed")
+
+    return step, run_one
 
 
-def _step(step_id, *, equation, claim):
-    def deco(func):
-        wrapped = _record(step_id)(func)
-        LEMMA.step(step_id, equation=equation, claim=claim)(wrapped)
-        return wrapped
-    return deco
+_step, _run_one = step_registry(LEMMA, _STATUS)
 
 
 # ---------------------------------------------------------------- geometry of the ellipse
@@ -133,7 +148,7 @@ def _ellipse():
         "Unit-sphere vertices: F1 = (-sf, 0, cf), F2 = (sf, 0, cf), X_j = (sl c_j, w s_j/cf, kap_j cl/cf).",
         "Square rules: " + E.rules_text() + ".",
     ]
-    lines += [_red_line(k, v) for k, v in res.items()]
+    lines += [red_line(k, v) for k, v in res.items()]
     lines += [
         "Here cos(L -+ sigma) = cl kap_j +- sl sf c_j, i.e. F2.X_j = cos(L - sigma_j), F1.X_j = cos(L + sigma_j).",
         "Range: |sin sigma_j| = sf |c_j| <= sf and cos sigma_j = kap_j > 0, so |sigma_j| <= F < L < pi/2;",
@@ -165,7 +180,7 @@ def _domain():
         "k_j = kap_j/cf, M = tan F cos L (k2 s1 - k1 s2):",
         "  P_alpha = w (M - sl S12),  P_gamma = w (M + sl S12),  P_beta = 2 sf w s1,  P_delta = -2 sf w s2:",
     ]
-    lines += [_red_line(f"{k} - closed form", v) for k, v in reds.items()]
+    lines += [red_line(f"{k} - closed form", v) for k, v in reds.items()]
     lines += [
         "w > 0, s1 > 0 > s2, sf > 0, so P_beta > 0 and P_delta > 0 always (beta, delta in (0, pi)).",
         "The angle alpha (gamma) is in (0, pi) iff P_alpha > 0 (P_gamma > 0); both hold iff M > sl |S12|.",
@@ -200,7 +215,7 @@ def _sss():
         "is +- sin sin sin(angle) with the sign of det(u, v, w).",
         "On the ellipse the literal triple products equal these determinants:",
     ]
-    lines += [_red_line(f"{k} literal - det", reds[k]) for k in reds if k.startswith("P_")]
+    lines += [red_line(f"{k} literal - det", reds[k]) for k in reds if k.startswith("P_")]
     lines.append("and by convexity.domain all four determinants are > 0 on convex voids: the printed signs are right.")
     return (proved if okv and okr and deg5 else failed)("vector identities + polynomial reduction", *lines)
 
@@ -223,7 +238,7 @@ def _ssc():
         "= cos(vw) - cos(uv) cos(uw) = sin(uv) sin(uw) cos(angle at u)  (spherical cosine rule).",
         "On the ellipse the literal products equal v.w - (u.v)(u.w):",
     ]
-    lines += [_red_line(f"{k} literal - Lagrange form", reds[k]) for k in reds if k.startswith("Q_")]
+    lines += [red_line(f"{k} literal - Lagrange form", reds[k]) for k in reds if k.startswith("Q_")]
     return (proved if okr and deg4 else failed)("vector identities + polynomial reduction", *lines)
 
 
@@ -241,7 +256,7 @@ def _id2():
         "cos A = F2.X1, cos D = F2.X2 and, by eq:ssc and the cosine rule, sin A sin D cos(alpha) + cos A cos D",
         "= X1.X2; likewise B(gamma) with F1.  Denominator = B P_alpha + A P_gamma.",
     ]
-    lines += [_red_line(k, v) for k, v in res.items()]
+    lines += [red_line(k, v) for k, v in res.items()]
     lines.append("The cleared denominator is cf^2 (1 + X1.X2) > 0 (X1, X2 both have z = kap_j cl/cf > 0, so X1 != -X2).")
     lines.append("(y1 - y2) sin 2F = 2 sf w (s1 - s2) > 0 (s1 > 0 > s2), so both sides are equal and nonzero: ratio = 1.")
     return (proved if ok else failed)("polynomial reduction", *lines)
@@ -263,7 +278,7 @@ def _ddgp():
         "  t2 = cf^2 [2 s1^2 - S12^2 + 2 s2^2] S12^2,  t3 = sf^2 (k2 s1 - k1 s2)^2,  t4 = -cf^2 S12^2.",
         "Claim times Pa Pb Pg Pd s1 s2 D:  -Sigma s1 s2 D - (sf^2 - sl^2) N Pa Pb Pg Pd = 0 with",
         "Sigma = (Pa^2 Qg + Pg^2 Qa) Pb Pd + (Pb^2 Qd + Pd^2 Qb) Pa Pg, N = t1 cl^2 + t2 sl^2, D = t3 cl^2 + t4 sl^2:",
-        _red_line("difference", red),
+        red_line("difference", red),
         "All four t^f_i are confirmed as printed (no erratum); Pa Pb Pg Pd != 0, s1 s2 != 0 and D != 0",
         "(convexity.denominator) on convex voids, so the division is legitimate.",
     ]
@@ -292,7 +307,7 @@ def _denominator():
     lines = [
         "sin A sin D sin(alpha) = P_alpha, sin B sin C sin(gamma) = P_gamma (eq:sss), so the claim reads",
         "D (sl^2 - sf^2) = cf^2 P_alpha P_gamma:",
-        _red_line("D (sl^2 - sf^2) - cf^2 P_alpha P_gamma", red),
+        red_line("D (sl^2 - sf^2) - cf^2 P_alpha P_gamma", red),
         "Sign: sl^2 - sf^2 > 0, cf^2 > 0, and P_alpha, P_gamma > 0 exactly when alpha, gamma in (0, pi),",
         "i.e. for the convex void (convexity.domain).  Hence D > 0.  (Without convexity D may be < 0:",
         "the hypothesis 'convex void' of SM Fig. S2 is used here and only here.)",
@@ -309,7 +324,7 @@ def _t2():
     ok = red[1].is_zero
     ex = _t2_zero_example()
     lines = [
-        _red_line("t2 - printed rewriting", red),
+        red_line("t2 - printed rewriting", red),
         "Sign of the bracket: s1 > 0 > s2 gives s1 s2 < 0, and c1 c2 - 1 <= 0, so 2 (c1 c2 - 1) s1 s2 >= 0;",
         "(s1 + s2)^2 >= 0; 2 s1^2 s2^2 > 0.  Bracket > 0 (a sum of two nonnegative terms and a positive one).",
         "Hence t2 = cf^2 * (bracket > 0) * sin^2(th1 - th2) >= 0, with t2 = 0 exactly when th1 - th2 = pi.",
@@ -318,8 +333,8 @@ def _t2():
         "Separating numbers: F = 0.6, L = 0.7, th1 = 1.2, th2 = 1.2 - pi: t2 = %s exactly, convex void: %s." % ex,
         "The conclusion gbar'' > 0 survives (convexity.interpolation uses only t2 >= 0).",
     ]
-    if not ok:
-        return failed("polynomial reduction", *lines)
+    if not (ok and ex[0] == 0 and ex[1]):
+        return failed("polynomial reduction / separating example", *lines)
     return erratum("polynomial reduction + exact sign argument (printed strict inequality fails on th1 - th2 = pi)",
                    *lines)
 
@@ -332,7 +347,7 @@ def _endpoint():
     ok = red[1].is_zero
     lines = [
         "N = t1 cos^2 L + t2 sin^2 L at L = F (the thin-slit end l -> f) is t1 cos^2F + t2 sin^2F, as printed.",
-        _red_line("t1 cf^2 + t2 sf^2 - printed right side", red),
+        red_line("t1 cf^2 + t2 sf^2 - printed right side", red),
         "Sign: sf^2 s1^2 s2^2 > 0 and k2 s1 - k1 s2 > 0 (k_j > 0, s1 > 0 > s2), so the bracket is",
         ">= sf^2 (k2 s1 - k1 s2)^2 > 0.  Hence N(F) > 0.",
     ]
@@ -360,8 +375,8 @@ def _interpolation():
         "and N > 0 (the paper's '> min > 0' also needs t2 > 0, which fails at th1 - th2 = pi; the convex",
         "combination argument above needs only t2 >= 0).  Conclusion unaffected.",
     ]
-    if not ok:
-        return failed("exact affine identity", *lines)
+    if not (ok and ex[5]):
+        return failed("exact affine identity / separating example", *lines)
     return erratum("exact affine identity + sign argument (printed strict '> min' corrected to '>= min', "
                    "conclusion N > 0 proved)", *lines)
 
@@ -424,19 +439,11 @@ def _gbar():
         n, agree = _numeric_ddg_evidence()
         lines.append(f"eq:supp-sp-ddg itself only checked here: {n} slits, 50-digit finite differences of "
                      f"numeric.reference agree with kbar_g * bracket to 15 digits: {agree}.")
-        return checked(f"cited eq:supp-sp-ddg not proved ({m_ddg}); numeric evidence only", *lines)
+        if not agree:
+            return failed(f"cited eq:supp-sp-ddg not proved ({m_ddg}) and the numbers disagree", *lines)
+        return checked(f"cited eq:supp-sp-ddg not proved ({m_ddg}); numeric evidence only: {n} slits, "
+                       "50-digit finite differences", *lines)
     return failed("a factor's sign step did not pass", *lines)
-
-
-def _run_one(step_id):
-    if step_id not in _STATUS:
-        for s in LEMMA.steps:
-            if s.id == step_id:
-                try:
-                    s.func()
-                except Exception:
-                    _STATUS[step_id] = "failed"
-    return _STATUS.get(step_id, "failed")
 
 
 @_step("convexity.gi", equation="eq:supp-sp-ddgi",
@@ -531,7 +538,9 @@ def _roots():
     ]
     st, _ = _cite("compact_state")
     lines.append(f"cited slit.compact_state (x = -1 is a root): {st}.")
-    return proved("exact argument (Rolle's theorem)", *lines)
+    # the step is only as strong as the citation that x = -1 is a root
+    status = proved if st == "proved" else checked if st == "checked" else failed
+    return status("exact argument (Rolle's theorem)", *lines)
 
 
 @_step("convexity.spherical", equation="eq:supp-sp-ddgi",

@@ -137,6 +137,8 @@ def _gei():
     lines.append(f"numeric corroboration: |eq:gei - 3D-vector slit (numeric/reference.py)| <= "
                  f"{mpmath.nstr(worst, 3, min_fixed=0, max_fixed=0) if worst else '0'} at 40 digits "
                  f"({len(_SAMPLES)} points, K from 1e-6 to 2)")
+    if worst > mpmath.mpf(10) ** -35:  # the exact identity and the numbers must agree
+        return failed("exact reduction vanishes but the 3D-vector corroboration disagrees", *lines)
     return proved("exact: polynomial reduction (two independent derivations); numeric corroboration",
                   *lines)
 
@@ -288,5 +290,7 @@ def _loop():
         f"numeric corroboration: chain of four 3D-vector slits (numeric/reference.py) vs eq:sp-para-loop:",
         f"  max difference {mpmath.nstr(worst, 3) if worst else '0'} at 40 digits ({npts} points, K = 1 and 1e-4)",
     ]
+    if worst > mpmath.mpf(10) ** -35:  # the exact identity and the numbers must agree
+        return failed("exact reduction vanishes but the 3D-vector corroboration disagrees", *lines)
     return proved("exact: rational identity of the fourfold composition; numeric corroboration",
                   *lines)

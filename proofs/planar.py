@@ -11,6 +11,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from proofs import convexity as C
 from proofs.core import Lemma, checked, failed, proved
 
 LEMMA = Lemma(
@@ -30,34 +31,8 @@ def _Pl():
     return planar
 
 
-def _line(label, red):
-    nterms, rem, den = red
-    if nterms == 0:
-        return f"  {label}: expands to 0 directly"
-    return f"  {label}: numerator ({nterms} terms, denominator {sp.sstr(den)}) reduces to {rem.as_expr()}"
-
-
-def _step(step_id, *, equation, claim):
-    def deco(func):
-        def run():
-            out = func()
-            _STATUS[step_id] = out.status
-            return out
-        run.__name__ = func.__name__
-        LEMMA.step(step_id, equation=equation, claim=claim)(run)
-        return run
-    return deco
-
-
-def _run_one(step_id):
-    if step_id not in _STATUS:
-        for s in LEMMA.steps:
-            if s.id == step_id:
-                try:
-                    s.func()
-                except Exception:
-                    _STATUS[step_id] = "failed"
-    return _STATUS.get(step_id, "failed")
+_line = C.red_line
+_step, _run_one = C.step_registry(LEMMA, _STATUS)
 
 
 @_step("planar.ellipse", equation="eq:fandx",
@@ -113,7 +88,6 @@ def _dg():
     ratio = sp.series(sp.sin(eps * d) / sp.sin(eps * b), eps, 0, 3).removeO()
     lead = sp.simplify(ratio.subs(eps, 0))
     ok = sp.simplify(lead - d / b) == 0
-    from proofs import convexity as C
     st_dg, _ = C._cite("gbar_prime_form")
     ok = ok and st_dg == "proved"
     lines = [
@@ -185,7 +159,6 @@ def _ddgp():
     oka, half_e2 = _analytic_limit()
     st_tfi = _run_one("planar.tfi")
     st_ang = _run_one("planar.angles")
-    from proofs import convexity as C
     st_sph = C._run_one("convexity.ddgp")
     st_ddg, _ = C._cite("ddg")
     ok = (okk and okp and okr and oka and st_tfi == "proved" and st_ang == "proved"
@@ -323,12 +296,8 @@ def _planar():
             "planar.parallelogram_iff", "planar.numerator", "planar.denominator", "planar.positive",
             "planar.parallelogram"]
     st = {d: _run_one(d) for d in deps}
-    try:
-        from proofs import convexity as C
-        comp = C._run_one("convexity.composition")
-        roots = C._run_one("convexity.roots")
-    except Exception:
-        comp = roots = "failed"
+    comp = C._run_one("convexity.composition")
+    roots = C._run_one("convexity.roots")
     lines = [
         "g_i' = -g~'(-y) > 0 for every slit (planar.dg); g_i'' = g~''(-y) >= 0, and > 0 for non-parallelograms",
         "(planar.positive), = 0 for parallelograms (planar.parallelogram).",

@@ -73,3 +73,6 @@ _step("slit.ddg", "eq:supp-sp-ddg",
 _step("slit.kgbar", "eq:kgbar",
       "kbar_g = sin(beta) sin(delta) sin D / (sin^2(alpha) sin^2(gamma) sin^2 B sin C) > 0", S.kgbar)
 _step("slit.ddgi", "eq:supp-sp-ddgi", "g_i''(y) = gbar''(-y)", S.ddgi)
+_step("slit.planar", None,
+      "K = 0: the plane forms of gbar, gbar', gbar'' used by sqk_symbolic.loop (limit of the above)",
+      S.planar_check)

@@ -105,7 +105,11 @@ def _alpha_hat():
     xg = mpmath.mpf("0.3")
     st = NS.spring_state([s + (K,) for s in sl], xg, dps=30)
     printed_c2 = _printed_c1hat(sl[0], K, st["beta2"], st["beta1"])   # alpha_hat = beta_2
-    return erratum(
+    # the erratum stands only if the numbers separate the two rules as the text says
+    tiny = mpmath.mpf(10) ** -25
+    separated = (abs(E_correct) < tiny and abs(E_printed - 2 * mpmath.mpf(d1) ** 2) < tiny
+                 and abs(st["c1hat"] - printed_c2) > mpmath.mpf(10) ** -6)
+    return (erratum if separated else failed)(
         "exact geometric argument + exact evaluation at the compact state; numbers at 30 digits",
         "Geometry (SM Fig. S5): slit C_i has hinges F2_i = X1_{i+1} (shared with C_{i+1}, where the",
         "central panel Z and panel P_i meet), X1_i, and F1_i, X2_i on the panel Q_i of side c_i.",
@@ -203,8 +207,11 @@ def _energy():
             worst_vec = max(worst_vec, abs(st["elongation"] - ev) / scale)
             worst_pr = max(worst_pr, abs(st["c1hat"] - pc) / st["c1hat"])
             n += 1
-    return checked(
-        f"numeric: {n} points (two loops: general and Moebius; K = 1, 0.01, 2, 1e-6; three x), 50 digits",
+    # 50-digit evaluations: agreement to 1e-45 leaves room for the conditioning of acos
+    good = worst_vec < mpmath.mpf(10) ** -45 and worst_pr < mpmath.mpf(10) ** -45
+    return (checked if good else failed)(
+        f"numeric: {n} points (two loops: general and Moebius; K = 1, 0.01, 2, 1e-6; three x), "
+        "50 digits; agreement required to 1e-45",
         "E_S(x) = (k_S/2)(c_1 - c_hat_1)^2 with c_hat_1 from eq:cosc1hatsk and",
         "cos(alpha_hat_1) = -g_2 o g_3 o g_4(x): an explicit function of x for any four slits.",
         f"  max relative difference of c_hat_1 - c_1, numeric/spring vs 3D vectors: {_fmt(worst_vec)}",
@@ -294,7 +301,8 @@ def _zeros():
                      f" 400-cell grid of [-1, {mpmath.nstr(top, 6)}]: near {[mpmath.nstr(z, 4) for z in zeros]}")
     if not ok:
         return failed("zero sets differ", *lines)
-    return checked(f"numeric: compatible states by {how}; E_S at 30 digits; grid scan at 20 digits",
+    return checked(f"numeric: {len(loops)} loops (K = 1); compatible states by {how} and E_S "
+                   "there at 30 digits; c_hat_1 - c_1 at 401 grid points per loop at 20 digits",
                    *lines,
                    "E_S >= 0 vanishes exactly where c_hat_1 = c_1; every zero found is a compatible",
                    "state and every compatible state is a zero (no mirror-image closures seen).")

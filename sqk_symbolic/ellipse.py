@@ -40,7 +40,7 @@ from types import SimpleNamespace
 
 import sympy as sp
 
-from numeric.precision import result, to_ctx, working
+from numeric.precision import result, working
 
 __all__ = [
     "S", "RULES", "GENS", "reduce_poly", "reduce_expr",
@@ -358,6 +358,23 @@ def check_interpolation():
 
 # --------------------------------------------------------------------------- numerics
 
+def _reals(ctx, triples):
+    """(name, value, allowed range) triples converted to ``ctx``; a value that is not a finite
+    real number (None, text, NaN, inf, complex) raises ValueError naming it -- never a NaN."""
+    from numeric.slit import real_input_mp
+
+    return [real_input_mp(ctx, v, name, allowed) for name, v, allowed in triples]
+
+
+def _ellipse_inputs(ctx, f, l, th1, th2, K):
+    """(f, l, theta1, theta2, K) converted to ``ctx`` and checked against the domain."""
+    vals = _reals(ctx, (("f", f, "(0, l)"), ("l", l, "(f, pi/(2 sqrt(K)))"),
+                        ("theta1", th1, "(0, pi)"), ("theta2", th2, "(-pi, 0)"),
+                        ("K", K, "[0, inf)")))
+    _check_inputs(ctx, *vals)
+    return vals
+
+
 def _check_inputs(ctx, f, l, th1, th2, K):
     if K < 0:
         raise ValueError(f"K must be >= 0, got {K}")
@@ -422,8 +439,7 @@ def ellipse_vertices(f, l, theta1, theta2, K, dps=None):
     """(F1, F2, X1, X2) of eq:fandx on the sphere of radius 1/sqrt(K) (K > 0)."""
     d = 30 if dps is None else dps
     with working(d) as ctx:
-        f, l, a1, a2, K = (to_ctx(ctx, v) for v in (f, l, theta1, theta2, K))
-        _check_inputs(ctx, f, l, a1, a2, K)
+        f, l, a1, a2, K = _ellipse_inputs(ctx, f, l, theta1, theta2, K)
         if K == 0:
             raise ValueError("K = 0 is the planar ellipse: use sqk_symbolic.planar.planar_vertices")
         ctx.prec += int(3.33 * _guard(ctx, f, l, K))
@@ -446,8 +462,7 @@ def ellipse_sides(f, l, theta1, theta2, K, dps=None):
     sin(s_j sqrt K) = sin(f sqrt K) cos(theta_j) (K > 0); s_j = f cos(theta_j) for K = 0."""
     d_ = 30 if dps is None else dps
     with working(d_) as ctx:
-        f, l, a1, a2, K = (to_ctx(ctx, v) for v in (f, l, theta1, theta2, K))
-        _check_inputs(ctx, f, l, a1, a2, K)
+        f, l, a1, a2, K = _ellipse_inputs(ctx, f, l, theta1, theta2, K)
         if K == 0:
             s1, s2 = f * ctx.cos(a1), f * ctx.cos(a2)
         else:
@@ -467,8 +482,7 @@ def ellipse_angles(f, l, theta1, theta2, K, dps=None):
         return planar_angles(f, l, theta1, theta2, dps)
     d = 30 if dps is None else dps
     with working(d) as ctx:
-        f, l, a1, a2, K = (to_ctx(ctx, v) for v in (f, l, theta1, theta2, K))
-        _check_inputs(ctx, f, l, a1, a2, K)
+        f, l, a1, a2, K = _ellipse_inputs(ctx, f, l, theta1, theta2, K)
         ctx.prec += int(3.33 * _guard(ctx, f, l, K))
         _, _, pts, _ = _unit_geometry(ctx, f, l, a1, a2, K)
         ang, _ = _angles_unit(ctx, pts)
@@ -494,8 +508,7 @@ def tf_values(f, l, theta1, theta2, K, dps=None):
     """(t^f_1, t^f_2, t^f_3, t^f_4) of eq:supp-sp-tfi at f sqrt(K) (K > 0; they do not depend on l)."""
     d = 30 if dps is None else dps
     with working(d) as ctx:
-        f, l, a1, a2, K = (to_ctx(ctx, v) for v in (f, l, theta1, theta2, K))
-        _check_inputs(ctx, f, l, a1, a2, K)
+        f, l, a1, a2, K = _ellipse_inputs(ctx, f, l, theta1, theta2, K)
         if K == 0:
             raise ValueError("K = 0: use sqk_symbolic.planar.planar_tf_values")
         ctx.prec += int(3.33 * _guard(ctx, f, l, K))
@@ -520,8 +533,7 @@ def gbar_second_tf(f, l, theta1, theta2, K, dps=None):
         return planar_gbar_second_tf(f, l, theta1, theta2, dps)
     d = 30 if dps is None else dps
     with working(d) as ctx:
-        f, l, a1, a2, K = (to_ctx(ctx, v) for v in (f, l, theta1, theta2, K))
-        _check_inputs(ctx, f, l, a1, a2, K)
+        f, l, a1, a2, K = _ellipse_inputs(ctx, f, l, theta1, theta2, K)
         ctx.prec += int(3.33 * _guard(ctx, f, l, K))
         Fs, Ls, pts, sd = _unit_geometry(ctx, f, l, a1, a2, K)
         ang, _ = _angles_unit(ctx, pts)
@@ -547,7 +559,11 @@ def ellipse_from_slit(a, b, c, d, K, cos_alpha, dps=None):
     """
     d_ = 30 if dps is None else dps
     with working(d_) as ctx:
-        a, b, c, dd, K, x = (to_ctx(ctx, v) for v in (a, b, c, d, K, cos_alpha))
+        a, b, c, dd, K, x = _reals(ctx, (("a", a, "(0, pi/sqrt(K))"), ("b", b, "(0, pi/sqrt(K))"),
+                                         ("c", c, "(0, pi/sqrt(K))"), ("d", d, "(0, pi/sqrt(K))"),
+                                         ("K", K, "[0, inf)"), ("cos(alpha)", cos_alpha, "(-1, 1)")))
+        if K < 0:
+            raise ValueError(f"K must be >= 0, got {K}")
         if min(a, b, c, dd) <= 0:
             raise ValueError("side lengths must be positive")
         if abs((a + b) - (c + dd)) > ctx.mpf(10)**(-(d_ - 5)) * (a + b):

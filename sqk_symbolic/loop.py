@@ -11,9 +11,10 @@ The formulas are the derived templates of :func:`sqk_symbolic.slit.closed_forms`
 * :func:`loop_function` -- g = g1 o g2 o g3 o g4 with g_i(y) = gbar_i(-y)   (eq:supp-sp-gi)
 
 Conventions (package notation): a = |F2X1|, b = |X1F1|, c = |F1X2|, d = |X2F2| with
-a + b = c + d, lengths in (0, pi/sqrt(K)), K > 0.  These are the *spherical* forms: K = 0
-(the planar limit) is rejected with ``ValueError``; use the planar forms (SM Sec. V, numeric
-layer) for flat sheets.
+a + b = c + d, lengths in (0, pi/sqrt(K)), K >= 0.  K = 0 exactly selects the plane forms
+(:func:`sqk_symbolic.slit.planar_forms`, the K -> 0 limit of the spherical ones, proof step
+``slit.planar``); a positive K, however small, uses the spherical forms (continuous as
+K -> 0: tests compare K = 1e-30 with K = 0).
 
 Checks made when decidable (numeric arguments): K > 0; 0 < length*sqrt(K) < pi;
 a + b = c + d (exactly for exact input, to 1e-12 relative for inexact floats); for numeric x,
@@ -83,14 +84,17 @@ class _Params:
 
     def __init__(self, a, b, c, d, K):
         s = _sign(K, "K")
-        if s is not None and s <= 0:
-            raise ValueError(f"K must be > 0 for the spherical closed forms, got K = {K} "
-                             "(K = 0 is the planar limit: use the planar forms of SM Sec. V)")
+        if s is not None and s < 0:
+            raise ValueError(f"K must be >= 0 (sphere K > 0, plane K = 0), got K = {K}")
+        self.planar = K.is_number and K == 0
+        if s == 0 and not self.planar:
+            raise ValueError(f"K = {K} is too close to 0 to decide between plane and sphere; "
+                             "pass K = 0 exactly for the plane")
         rk = sp.sqrt(K)
         for name, v in zip("abcd", (a, b, c, d)):
             if _sign(v, name) not in (None, 1):
                 raise ValueError(f"side length {name} must be > 0, got {v}")
-            if _sign(sp.pi - v * rk, name) not in (None, 1):
+            if not self.planar and _sign(sp.pi - v * rk, name) not in (None, 1):
                 raise ValueError(f"side length {name} must be < pi/sqrt(K), got {name} = {v}, K = {K}")
         gap = a + b - c - d       # no simplify: a numeric gap is decided by evaluation below
         if gap.is_number and gap != 0:
@@ -101,7 +105,7 @@ class _Params:
         self.K = K
         self.numeric = all(v.is_number for v in (a, b, c, d, K))
         A, B, C, D = (v * rk for v in (a, b, c, d))
-        self.scaled = (A, B, C, D)
+        self.scaled = (a, b, c, d) if self.planar else (A, B, C, D)
         self.trig = {_S["cA"]: sp.cos(A), _S["sA"]: sp.sin(A), _S["cB"]: sp.cos(B), _S["sB"]: sp.sin(B),
                      _S["cC"]: sp.cos(C), _S["sC"]: sp.sin(C), _S["cD"]: sp.cos(D), _S["sD"]: sp.sin(D)}
         self.a_eq_d = _sign(a - d, "a - d") == 0 if (a - d).is_number else False
@@ -122,6 +126,8 @@ def _gamma_margin(P, x, dps=50):
     with working(dps) as ctx:
         xv = to_ctx(ctx, x)
         A, B, C, D = (to_ctx(ctx, v) for v in P.scaled)
+        if P.planar:      # ((b + c)^2 - e^2)/(4 b c) = 1 - a d (1 - x)/(2 b c)
+            return result(1 - A * D * (1 - xv) / (2 * B * C), dps)
         val = 1 - ctx.sin(A) * ctx.sin(D) * (1 - xv) / (2 * ctx.sin(B) * ctx.sin(C))
         return result(val, dps)
 
@@ -154,15 +160,21 @@ def _is(x, value):
 
 
 def _template(name, P, x):
-    f = _slit.closed_forms()
-    subs = dict(P.trig)
-    G2 = f["G2"].xreplace(P.trig).xreplace({_S["x"]: x})
+    if P.planar:
+        f = _slit.planar_forms()
+        subs = dict(zip((_S["pa"], _S["pb"], _S["pc"], _S["pd"]), P.lengths))
+    else:
+        f = _slit.closed_forms()
+        subs = dict(P.trig)
+    G2 = f["G2"].xreplace(subs).xreplace({_S["x"]: x})
     subs.update({_S["x"]: x, _S["r"]: sp.sqrt(1 - x**2), _S["W"]: sp.sqrt(G2)})
     return f[name].xreplace(subs)
 
 
 def _regular(P, t, end):
     """gbar in a form analytic at x = end (+1 or -1), as an expression in the symbol t."""
+    if P.planar:
+        return _regular_planar(P, t, end)
     tr = P.trig
     cA, sA, cB, sB = tr[_S["cA"]], tr[_S["sA"]], tr[_S["cB"]], tr[_S["sB"]]
     cC, cD, sD = tr[_S["cC"]], tr[_S["cD"]], tr[_S["sD"]]
@@ -177,6 +189,21 @@ def _regular(P, t, end):
         return (N - sA * sD * rw) / (sA * sB * (1 - ce**2))
     # end == -1 with a + d = b + c: ce - cos(B + C) = sA sD (1 + t), so r W = sA sD (1 - t^2)
     return (N - sA**2 * sD**2 * (1 - t**2)) / (sA * sB * (1 - ce**2))
+
+
+def _regular_planar(P, t, end):
+    """K = 0: e^2 = (a - d)^2 + u, u = 2 a d (1 - t); (b + c)^2 - e^2 = 4 b c - u;
+    a^2 + e^2 - d^2 = 2 a (a - d) + u, b^2 + e^2 - c^2 = 2 b (d - a) + u (a + b = c + d)."""
+    a, b, c, d = P.lengths
+    u = 2 * a * d * (1 - t)
+    e2 = (a - d)**2 + u
+    if end == 1 and P.a_eq_d:
+        return (e2 - sp.sqrt(2 * a**2 * (1 + t) * (4 * b**2 - e2))) / (4 * a * b)
+    n = (2 * a * (a - d) + u) * (2 * b * (d - a) + u)
+    if end == 1:
+        rw = (1 - t) * sp.sqrt(2 * a * d * (1 + t) * (4 * b * c - u))
+        return (n - 2 * a * d * rw) / (4 * a * b * e2)
+    return (n - 4 * a**2 * d**2 * (1 - t**2)) / (4 * a * b * e2)
 
 
 def _endpoint(P, x, order):
@@ -251,6 +278,16 @@ def _gbar_mp(P, x, dps):
     with working(dps) as ctx:
         xv = to_ctx(ctx, x)
         A, B, C, D = (to_ctx(ctx, v) for v in P.scaled)
+        if 1 - xv == 0:
+            return mpmath.mpf(-1)
+        if P.planar:
+            u = 2 * A * D * (1 - xv)
+            e2 = (A - D) ** 2 + u
+            rad = 2 * A * D * (1 + xv) * (4 * B * C - u)
+            if rad < 0:
+                rad = ctx.zero if rad > -ctx.mpf(10) ** (-dps) else rad
+            num = (2 * A * (A - D) + u) * (2 * B * (D - A) + u) - 2 * A * D * (1 - xv) * ctx.sqrt(rad)
+            return result(num / (4 * A * B * e2), dps)
         sA, sB, sC, sD = ctx.sin(A), ctx.sin(B), ctx.sin(C), ctx.sin(D)
         cA, cB = ctx.cos(A), ctx.cos(B)
         omx = 1 - xv
@@ -339,6 +376,10 @@ def loop_function(slits, K, x):
     tessellation; any nonempty sequence is accepted), g_i(y) = gbar(-y; a_i, b_i, c_i, d_i, K),
     applied as x -> g4(x) -> g3 -> g2 -> g1.  Raises ``ValueError`` when an intermediate angle
     leaves the feasible range.  g(-1) = -1 exactly.
+
+    For numeric x the result is a nest of :class:`GbarValue` objects (exact and unevaluated;
+    ``evalf(n)`` costs time linear in the number of slits, ``doit()`` expands the radicals);
+    for symbolic x it is the explicit composed closed form.
 
     >>> import sympy as sp
     >>> s = [(1, 2, 2, 1)] * 4

@@ -46,8 +46,33 @@ a, b, K = sp.symbols("a b K", positive=True)
 # Public constructors
 # ----------------------------------------------------------------------------------------
 
+def as_sympy(name, v, allowed):
+    """A user value as a SymPy object: numbers, SymPy expressions and symbols as they are,
+    text only through the safe grammar of :func:`numeric.parse.parse_exact` (never
+    ``sympify``).  None, bools, NaN, infinities and non-numeric text raise ValueError naming
+    ``name`` and the ``allowed`` range."""
+    if isinstance(v, str):
+        from numeric.parse import parse_exact
+
+        try:
+            v = parse_exact(v)
+        except ValueError as exc:
+            raise ValueError(f"{name} must be a real number in {allowed}, got the text "
+                             f"{v!r} ({exc})") from None
+    if v is None or isinstance(v, bool):
+        raise ValueError(f"{name} must be a real number in {allowed}, got {v!r}")
+    try:
+        v = sp.sympify(v, strict=True)
+    except sp.SympifyError:
+        raise ValueError(f"{name} must be a real number in {allowed}, got {v!r} "
+                         f"(a {type(v).__name__})") from None
+    if not isinstance(v, sp.Basic) or v.has(sp.nan, sp.oo, -sp.oo, sp.zoo):
+        raise ValueError(f"{name} must be a finite real number in {allowed}, got {v}")
+    return v
+
+
 def _check_number(name, v, *, positive):
-    v = sp.sympify(v)
+    v = as_sympy(name, v, "(0, pi/sqrt(K))" if positive else "[0, inf)")
     if v.free_symbols:
         return v
     if not v.is_real:
@@ -74,7 +99,7 @@ def _check_pair(i, pair, Kv):
 
 
 def _check_x(xv):
-    xv = sp.sympify(xv)
+    xv = as_sympy("x = cos(beta)", xv, "[-1, 1]")
     if not xv.free_symbols:
         if not xv.is_real or not bool(sp.Abs(xv).evalf(30) <= 1):
             raise ValueError(f"x = cos(beta) must lie in [-1, 1], got {xv}")

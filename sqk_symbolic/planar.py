@@ -20,7 +20,7 @@ from types import SimpleNamespace
 
 import sympy as sp
 
-from numeric.precision import to_ctx, working
+from numeric.precision import working
 
 from . import ellipse as E
 
@@ -264,7 +264,8 @@ def _geom(ctx, f, l, th1, th2):
 
 
 def _inputs(ctx, f, l, th1, th2):
-    vals = [to_ctx(ctx, v) for v in (f, l, th1, th2)]
+    vals = E._reals(ctx, (("f", f, "(0, l)"), ("l", l, "(f, inf)"), ("theta1", th1, "(0, pi)"),
+                          ("theta2", th2, "(-pi, 0)")))
     _check(ctx, *vals)
     ctx.prec += int(3.33 * (10 + max(0, int(-2 * ctx.log10(min(vals[0] / vals[1], 1 - vals[0] / vals[1]))))))
     return vals

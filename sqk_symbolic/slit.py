@@ -31,7 +31,7 @@ __all__ = [
     "Derivation", "PRINTED", "SYMBOLS", "closed_forms", "ddg_bracket",
     "cosine_rule_lemma", "cos1", "cos2", "dgamma", "ddelta", "area", "A_form", "B_form",
     "anglesum", "dbeta0", "dbeta", "id2", "gbar_form", "compact_state", "gbar_prime_form",
-    "gi", "dgi", "ddg", "kgbar", "ddgi",
+    "gi", "dgi", "ddg", "kgbar", "ddgi", "planar_forms", "planar_check",
 ]
 
 # ---------------------------------------------------------------- symbols
@@ -90,6 +90,9 @@ def _printed():
     P["eq:supp-tanSalpha2"] = tA * tD * sp.sin(alpha) / (1 + tA * tD * sp.cos(alpha))
     P["eq:supp-sp-dS_alpha"] = (cosA + cosD) / (sinA * sinD * sp.cos(alpha) + cosA * cosD + 1)
     P["eq:supp-sp-dS_gamma"] = (cosB + cosC) / (sinB * sinC * sp.cos(gamma) + cosB * cosC + 1)
+    E = sp.Symbol("E", positive=True)          # e sqrt K, the diagonal X1X2
+    P["sp-cos-1-args"] = (E, (cosC - cosB * sp.cos(E)) / (sinB * sp.sin(E)),
+                          (cosD - cosA * sp.cos(E)) / (sinA * sp.sin(E)))
     P["eq:supp-sp-dBeta-dAlpha"] = -sinD * sp.sin(delta) / (sinB * sp.sin(gamma))
     P["eq:supp-sp-dg"] = -sinD * sp.sin(beta) * sp.sin(delta) / (sinB * sp.sin(alpha) * sp.sin(gamma))
     P["eq:sp-dfi"] = sinD * sp.sin(beta) * sp.sin(delta) / (sinB * sp.sin(alpha) * sp.sin(gamma))
@@ -153,6 +156,66 @@ def closed_forms():
 #: how the relations of the x-templates are printed in proof lines
 X_RELS = "W^2 - G2(x), r^2 + x^2 - 1, c_X^2 + s_X^2 - 1 (X = A, B, C, D)"
 LEN_RELS = "c_X^2 + s_X^2 - 1 (X = A, B, C, D)"
+
+
+pa, pb, pc, pd = sp.symbols("a b c d", positive=True)     # planar (K = 0) side lengths
+SYMBOLS.update(pa=pa, pb=pb, pc=pc, pd=pd)
+
+
+@lru_cache(maxsize=None)
+def planar_forms():
+    """K = 0 templates (in a, b, c, d, x, r = sin(alpha), W = 4 * area(X1 F1 X2)).
+
+    Plane cosine rules in the triangles F2 X1 X2 and X1 F1 X2 on the diagonal e:
+    e^2 = a^2 + d^2 - 2 a d x, W^2 = 4 b^2 e^2 - (b^2 + e^2 - c^2)^2.  gbar', gbar'' are the
+    K -> 0 forms of eq:supp-sp-dg, eq:supp-sp-ddg (sin(length sqrt K)/sqrt K -> length).
+    """
+    e2 = pa**2 + pd**2 - 2 * pa * pd * x
+    G2 = 4 * pb**2 * e2 - (pb**2 + e2 - pc**2)**2
+    cos_b = ((pa**2 + e2 - pd**2) * (pb**2 + e2 - pc**2) - 2 * pa * pd * r * W) / (4 * pa * pb * e2)
+    sin_b = (2 * pa * pd * r * (pb**2 + e2 - pc**2) + (pa**2 + e2 - pd**2) * W) / (4 * pa * pb * e2)
+    cos_d = ((pd**2 + e2 - pa**2) * (pc**2 + e2 - pb**2) - 2 * pa * pd * r * W) / (4 * pc * pd * e2)
+    sin_d = (2 * pa * pd * r * (pc**2 + e2 - pb**2) + (pd**2 + e2 - pa**2) * W) / (4 * pc * pd * e2)
+    cos_g = (pb**2 + pc**2 - e2) / (2 * pb * pc)
+    sin_g = W / (2 * pb * pc)
+    gp = -pd * sin_b * sin_d / (pb * r * sin_g)
+    kg = sin_b * sin_d * pd / (r**2 * sin_g**2 * pb**2 * pc)
+    br = ddg_bracket(pa * pd * r, pa * pb * sin_b, pb * pc * sin_g, pc * pd * sin_d,
+                     pa * pd * x, pa * pb * cos_b, pb * pc * cos_g, pc * pd * cos_d)
+    return dict(e2=e2, G2=G2, cos_alpha=x, sin_alpha=r, cos_beta=cos_b, sin_beta=sin_b,
+                cos_gamma=cos_g, sin_gamma=sin_g, cos_delta=cos_d, sin_delta=sin_d,
+                gbar=cos_b, gbar_prime=gp, kgbar=kg, bracket=br, gbar_second=kg * br)
+
+
+@lru_cache(maxsize=None)
+def planar_check():
+    """The K = 0 templates used by the library: consistency and derivatives, exactly."""
+    f = planar_forms()
+    rels = (W**2 - sp.expand(f["G2"]), r**2 + x**2 - 1)
+    gens = (W, r, pa, pb, pc, pd, x)
+
+    def dx(g):
+        return sp.diff(g, x) + sp.diff(g, r) * (-x / r) + sp.diff(g, W) * sp.diff(f["G2"], x) / (2 * W)
+    unit_b = reduce_to_zero(f["sin_beta"]**2 + f["cos_beta"]**2 - 1, rels, gens)
+    unit_d = reduce_to_zero(f["sin_delta"]**2 + f["cos_delta"]**2 - 1, rels, gens)
+    focal = reduce_to_zero(pa**2 + pb**2 - 2 * pa * pb * f["cos_beta"]
+                           - (pc**2 + pd**2 - 2 * pc * pd * f["cos_delta"]), rels, gens)
+    d1 = reduce_to_zero(dx(f["gbar"]) - f["gbar_prime"], rels, gens)
+    d2 = reduce_to_zero(dx(f["gbar_prime"]) - f["gbar_second"], rels, gens)
+    lab = "W^2 - G2(x), r^2 + x^2 - 1"
+    lines = (
+        "K = 0 (plane): e^2 = a^2 + d^2 - 2 a d x, cos(beta1) = (a^2 + e^2 - d^2)/(2 a e), "
+        "sin(beta1) = d r/e,",
+        "cos(beta2) = (b^2 + e^2 - c^2)/(2 b e), sin(beta2) = W/(2 b e), W^2 = 4 b^2 e^2 - (b^2 + e^2 - c^2)^2;",
+        "beta = beta1 + beta2, delta = delta1 + delta2 as in slit.gbar.",
+        "sin^2 + cos^2 - 1 for beta: " + unit_b.describe(lab),
+        "sin^2 + cos^2 - 1 for delta: " + unit_d.describe(lab),
+        "|F1F2|^2 from X1 and from X2 (plane eq:supp-sp-cos-2): " + focal.describe(lab),
+        "d gbar/dx - [K -> 0 form of eq:supp-sp-dg]: " + d1.describe(lab),
+        "d gbar'/dx - [K -> 0 form of kbar_g * bracket, eq:supp-sp-ddg]: " + d2.describe(lab),
+    )
+    ok = all(z.is_zero for z in (unit_b, unit_d, focal, d1, d2))
+    return Derivation(_ok(ok), "polynomial reduction modulo W^2 - G2, r^2 + x^2 - 1", lines)
 
 
 def _x_rels():
@@ -473,6 +536,9 @@ def gbar_form():
     # cosine rules in the two triangles on the diagonal, at the vertex X1
     cb1 = (cD - cA * ce) / (sA * se)
     cb2 = (cC - cB * ce) / (sB * se)
+    E, arg1, arg2 = PRINTED["sp-cos-1-args"]
+    to_alg = lambda e_: _alg(e_).subs({sp.cos(E): ce, sp.sin(E): se})
+    args_ok = sp.cancel(to_alg(arg1) - cb2) == 0 and sp.cancel(to_alg(arg2) - cb1) == 0
     # Gram determinants: (s_A s_e)^2 - (c_D - c_A ce)^2 and (s_B s_e)^2 - (c_C - c_B ce)^2
     G1_red = reduce_to_zero(sp.expand(sA**2 * (1 - ce**2) - (cD - cA * ce)**2) - f["G1"],
                             _LEN_RELS, _LEN_GENS + (x,))
@@ -489,7 +555,7 @@ def gbar_form():
         "Cosine rule in F2X1X2 at X1 and in X1F1X2 at X1 (e = |X1X2|, ce = cos(e sqrt K) = "
         f"{sp.sstr(ce)}):",
         "  cos(beta1) = (c_D - c_A ce)/(s_A s_e),  cos(beta2) = (c_C - c_B ce)/(s_B s_e)"
-        "   -- the two arccos arguments printed in sp-cos-1.",
+        f"   -- the two arccos arguments printed in sp-cos-1 (transcription matches: {args_ok}).",
         "cos(arccos u + arccos v) = u v - sqrt(1-u^2) sqrt(1-v^2), and the Gram determinants",
         "  (s_A s_e)^2 - (c_D - c_A ce)^2 = s_A^2 s_D^2 (1 - x^2):  " + G1_red.describe(LEN_RELS),
         "  (s_B s_e)^2 - (c_C - c_B ce)^2 = G2 = 1 - c_B^2 - c_C^2 - ce^2 + 2 c_B c_C ce:  " + G2_red.describe(LEN_RELS),
@@ -500,7 +566,7 @@ def gbar_form():
         "  and with a + b = c + d, cos(B - C) = cos(A - D) = c_A c_D + s_A s_D, so",
         "  G2 = s_A s_D (1 - x)(ce - cos(B + C)) >= 0  iff  ce >= cos(B + C)  (gamma <= pi).",
     )
-    ok = G1_red.is_zero and G2_red.is_zero and form_ok and fac.is_zero
+    ok = G1_red.is_zero and G2_red.is_zero and form_ok and fac.is_zero and args_ok
     return Derivation(_ok(ok), "cosine rules + arccos addition + polynomial reduction (Gram determinants)",
                       lines, {"gbar": prod})
 
@@ -515,13 +581,33 @@ def compact_state():
     Dsub = _alg(sp.expand_trig(sp.cos(A + B - C))), _alg(sp.expand_trig(sp.sin(A + B - C)))
     expr = (num + den).xreplace({cD: Dsub[0], sD: Dsub[1]})
     red = reduce_to_zero(expr, _LEN_RELS[:3], (sA, sB, sC, cA, cB, cC))
+    # kite a = d, b = c: the 0/0 at x = 1 cancels
+    q = sp.Symbol("q", positive=True)               # q = sqrt((1 + x)(ce - cos 2B))
+    ceK = cA**2 + sA**2 * x
+    c2B = cB**2 - sB**2
+    prod = ((cB - cB * ceK) * (cA - cA * ceK) - sA**2 * (sA * (1 - x) * q)) / (sA * sB * (1 - ceK**2))
+    cancelled = (cA * cB * sA * (1 - x) - q) / (sB * (1 + ceK))
+    kite = reduce_to_zero(prod - cancelled, (cA**2 + sA**2 - 1,), (sA, cA, sB, cB, x, q))
+    G2K = sp.expand(1 - 2 * cB**2 - ceK**2 + 2 * cB**2 * ceK)
+    g2fac = reduce_to_zero(G2K - sA**2 * (1 - x) * (ceK - c2B), (cA**2 + sA**2 - 1, cB**2 + sB**2 - 1),
+                           (sA, sB, cA, cB, x))
+    # at x = 1: ce = c_A^2 + s_A^2 = 1 and q^2 = 2 (1 - cos 2B) = 4 s_B^2, q = 2 s_B (s_B > 0)
+    q1sq = sp.expand(((1 + x) * (1 - c2B)).subs(x, 1).subs(cB**2, 1 - sB**2))
+    q1 = 2 * sB if sp.expand(q1sq - 4 * sB**2) == 0 else sp.sqrt(q1sq)
+    at1 = sp.cancel(cancelled.subs(x, 1).subs(cA**2, 1 - sA**2).subs(q, q1))
     lines = (
         "At x = 1 (alpha = 0): r = 0, ce = cos(A - D) and gbar(1) = (c_C - c_B ce)(c_D - c_A ce)/(s_A s_B (1 - ce^2)).",
         "With a + b = c + d, substitute D = A + B - C (c_D, s_D by the addition formulas):",
         "  numerator + denominator: " + red.describe("c_X^2 + s_X^2 - 1 (X = A, B, C)"),
-        "so gbar(1) = -1 (beta = pi) whenever a != d (ce != 1); for a = d the limit x -> 1 is -1 too.",
+        "so gbar(1) = -1 (beta = pi) whenever a != d (ce != 1).",
+        "Kite a = d, b = c (ce = c_A^2 + s_A^2 x, 1 - ce = s_A^2 (1 - x)): G2 = s_A^2 (1 - x)(ce - cos 2B): "
+        + g2fac.describe("c_A^2 + s_A^2 - 1, c_B^2 + s_B^2 - 1") + ";",
+        "  so r W = s_A (1 - x) q with q = sqrt((1 + x)(ce - cos 2B)), and",
+        "  gbar = (c_A c_B s_A (1 - x) - q)/(s_B (1 + ce)): " + kite.describe("c_A^2 + s_A^2 - 1") + ";",
+        f"  at x = 1: q = {sp.sstr(q1)}, gbar(1) = {sp.sstr(at1)}.",
     )
-    return Derivation(_ok(red.is_zero), "polynomial reduction modulo the constraint", lines)
+    ok = red.is_zero and kite.is_zero and g2fac.is_zero and at1 == -1
+    return Derivation(_ok(ok), "polynomial reduction modulo the constraint", lines)
 
 
 @lru_cache(maxsize=None)

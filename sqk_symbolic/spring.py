@@ -58,8 +58,10 @@ def c1_hat(slits, K, x):
     slits = list(slits)
     if len(slits) != 4 or any(len(sl) != 4 for sl in slits):
         raise ValueError("c1_hat needs four slits (a, b, c, d) of a 3x3 tessellation")
-    K = sp.sympify(K)
-    x = sp.sympify(x)
+    from .mobius import as_sympy
+
+    K = as_sympy("K", K, "[0, inf)")
+    x = as_sympy("x = cos(beta_1)", x, "[-1, 1]")
     y = x
     for k in (3, 2, 1):                                # g_4 acts first
         try:
@@ -68,7 +70,7 @@ def c1_hat(slits, K, x):
             raise ValueError(f"slit C_{k + 1}: {exc}") from None
     c_ah = -y                                          # cos(alpha_hat_1) = -cos(beta_2)
     s_ah = sp.sqrt(1 - c_ah**2)                        # alpha_hat_1 in [0, pi]
-    a, b, c, d = (sp.sympify(v) for v in slits[0])
+    a, b, c, d = (as_sympy(n, v, "(0, pi/sqrt(K))") for n, v in zip("abcd", slits[0]))
     r = sp.sqrt(K)
     Phi = c1hat_closed_form(sp.cos(a * r), sp.sin(a * r), sp.cos(b * r), sp.sin(b * r),
                             sp.cos(d * r), sp.sin(d * r), c_ah, s_ah, x, sp.sqrt(1 - x**2))

@@ -89,3 +89,12 @@ def test_bad_side(s):
 def test_bad_dome(r, h):
     with pytest.raises(ValueError, match="0 < h"):
         dome_area(r, h)
+
+
+@pytest.mark.parametrize("bad", [None, "abc", float("nan")])
+def test_non_numbers_are_rejected(bad):
+    # used to be AttributeError (None), a Symbol 'abc', or TypeError (NaN comparison)
+    with pytest.raises(ValueError, match="side s must be a (finite )?real number"):
+        square_area(bad)
+    with pytest.raises(ValueError, match="h must be a (finite )?real number"):
+        dome_area(1, bad)

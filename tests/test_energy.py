@@ -366,3 +366,23 @@ def test_small_curvature_is_stable_and_continuous():
         assert rec.stationarity < 1e-10
         ratio[K] = rec.energy / K ** 2
     assert abs(ratio[2e-4] / ratio[1e-4] - 1) < 1e-3
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=12, deadline=None)
+@given(K=st.one_of(st.just(0.0), st.just(1e-8), st.floats(1e-6, 4.0)),
+       seed=st.integers(0, 10 ** 6))
+def test_theta_gradient_and_eta_at_any_curvature(K, seed):
+    """theta (signed, atan2 of the q = (n, v1, v3) form) against the SM's eta and its chart
+    gradient against differences, down to K = 1e-8 (sphere radius 1e4) and K = 0."""
+    c, h, t = rotating_squares(4, 1.0, K)
+    m = en.SpringModel(c, h, t, K)
+    Y = _random_state(m, seed, amp=0.05)
+    assert math.isclose(math.cos(math.pi - m.theta(Y)), m.eta(Y), abs_tol=1e-9)
+    s = m.kkt(Y, 0.0, 0.1)
+    v = np.random.default_rng(seed).standard_normal(2 * m.V) * s["free"]
+    v /= np.linalg.norm(v)
+    fd = _d1(lambda e: m.theta(m.retract(Y, s["D"], e * v)), 1e-3)
+    assert abs(fd - s["a"] @ v) < 1e-8 * max(1.0, abs(fd))

@@ -211,3 +211,23 @@ def test_property_one_or_two_states(size, K, kbs, kds):
         assert s == pytest.approx(loop_states, abs=1e-9)
     for x in s:
         assert t.deploy(x).max_residual < 1e-7
+
+
+@pytest.mark.parametrize("bad, shown", [(None, "got None"), ("abc", "got the text 'abc'")])
+def test_non_numbers_give_the_documented_errors(bad, shown):
+    """Not a number -> the module's ValueError subclass naming the argument and its range
+    (used to be TypeError for None and 'could not convert string to float' for text)."""
+    from numeric.design import DesignError, design
+    from numeric.kinematics import DeploymentDomainError, deploy
+    from numeric.pattern import PatternError, Tessellation
+    with pytest.raises(PatternError, match=r"side must be a finite real number in \(0, ") as e1:
+        Tessellation.square(3, 3, bad, 1)
+    with pytest.raises(PatternError, match=r"K must be a finite real number in \[0, inf\)"):
+        Tessellation.square(3, 3, 0.3, bad)
+    t = Tessellation.square(3, 3, 0.3, 1)
+    with pytest.raises(DeploymentDomainError, match=r"cos\(omega\) must be a finite real number "
+                                                    r"in \[-1, 1\]") as e2:
+        deploy(t, bad)
+    with pytest.raises(DesignError, match=r"cos\(omega\*\) must be a finite real number") as e3:
+        design(t, bad)
+    assert all(str(e.value).endswith(shown) for e in (e1, e2, e3))

@@ -142,3 +142,15 @@ def test_loop_matches_general_closed_form():
         gen = loop_function([(a, b, a, b) for a, b in fl], sp.Float(1, 60), x)
         mob = mobius_loop([(sp.Rational(a), sp.Rational(b)) for a, b in pairs], 1, sp.Rational(xv))
         assert abs(sp.N(gen - mob, 50)) < sp.Float("1e-40")
+
+
+@pytest.mark.parametrize("x, shown", [(None, "got None"), ("abc", "got the text 'abc'"),
+                                      (float("nan"), "got nan")])
+def test_non_numbers_are_rejected_not_sympified(x, shown):
+    """Text goes through numeric.parse (never sympify): 'abc' used to become a Symbol;
+    NaN and None gave AttributeError/garbage."""
+    with pytest.raises(ValueError, match=r"x = cos\(beta\) must be a (finite )?real number "
+                                         r"in \[-1, 1\]") as err:
+        mobius_loop([(1, 1)] * 4, 1, x)
+    assert shown in str(err.value)
+    assert mobius_loop([(1, 1)] * 4, 1, "-1") == -1     # safe grammar still accepted

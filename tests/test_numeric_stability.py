@@ -97,8 +97,6 @@ def test_other_slit_and_loop_methods_reject_bad_dps(dps):
             call()
 
 
-@pytest.mark.xfail(strict=False, reason="Slit.coefficients does not call check_dps: "
-                   "dps='50' raises TypeError (str + int), not ValueError; reported to the lead")
 def test_slit_coefficients_rejects_bad_dps():
     for dps in BAD_DPS:
         with pytest.raises(ValueError, match="dps"):
@@ -139,6 +137,39 @@ def test_loop_rejects_x_outside_domain(dps):
             loop(x, dps=dps)
         with pytest.raises(ValueError, match=r"cos\(beta_1\)"):
             loop.derivative(x, 1, dps=dps)
+
+
+@pytest.mark.parametrize("dps", [None, 30])
+@pytest.mark.parametrize("x, shown", [(None, "got None"), ("abc", "got the text 'abc'"),
+                                      (1j, "got 1j (a complex)"), (float("nan"), "got nan"),
+                                      (True, "got True")])
+def test_non_numbers_get_a_clear_message(x, dps, shown):
+    """Not a number: ValueError saying what was given and the allowed range (C2's report:
+    TypeError for None, 'could not convert string to float' for text, np.float64 reprs)."""
+    calls = [(lambda: _slit().gbar(x, dps=dps), r"x = cos\(alpha\) must be a finite real "
+              r"number in the feasible domain \[-?[0-9.]+, 1\]"),
+             (lambda: _slit().gbar_inverse(x, dps=dps), r"y = cos\(beta\) must be a finite "
+              r"real number in the range \[-1, "),
+             (lambda: _loop()(x, dps=dps), r"x = cos\(beta_1\) must be a finite real number "
+              r"in the feasible domain \[-1, c_r = "),
+             (lambda: mobius_loop([(0.5, 0.375)] * 4, 1, x, dps=dps),
+              r"x = cos\(beta_1\) must be a finite real number in \[-1, 1\]")]
+    for call, match in calls:
+        with pytest.raises(ValueError, match=match) as err:
+            call()
+        assert str(err.value).endswith(shown)
+
+
+@pytest.mark.parametrize("dps", [None, 30])
+def test_out_of_range_message_has_no_numpy_repr(dps):
+    for call in (lambda: _slit().gbar(np.float64(1.5), dps=dps),
+                 lambda: _slit().gbar(np.array([0.5, 1.5])) if dps is None else
+                 _slit().gbar(np.float64(1.5), dps=dps),
+                 lambda: _loop()(np.float64(1.5), dps=dps),
+                 lambda: mobius_loop([(0.5, 0.375)] * 4, 1, np.float64(1.5), dps=dps)):
+        with pytest.raises(ValueError, match="1.5") as err:
+            call()
+        assert "np." not in str(err.value)
 
 
 @pytest.mark.parametrize("order", [0, 3, 1.5, "1"])

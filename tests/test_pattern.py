@@ -49,6 +49,12 @@ def test_corners_match_printed_eq_BVC():
     t = Tessellation.square(3, 3, s, 1, kb=0.4)
     assert np.allclose(node_point(t, 0, 0), LB, atol=1e-15)
     assert np.allclose(node_point(t, 3, 3), RU, atol=1e-15)
+    # the same corners from the symbolic layer (sqk_symbolic.area, proofs area.corners)
+    import sympy as sp
+    from sqk_symbolic.area import square_corners
+    sym = square_corners(sp.pi / 3)
+    for (p, q), P in zip(((0, 0), (3, 0), (3, 3), (0, 3)), sym):
+        assert np.allclose(node_point(t, p, q), [float(sp.N(v, 20)) for v in P], atol=1e-15)
 
 
 def test_boundary_uniform_and_given():

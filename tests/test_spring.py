@@ -111,10 +111,27 @@ def test_hypothesis_energy_float_vs_mp(lp):
     assert single_spring_energy(slits, lp.x) >= 0
 
 
-def test_state_keys():
-    st = spring_state(_with_K(GENERAL, 1.0), -0.3)
-    assert abs(st["beta1L"] + st["beta1R"] - st["beta1"]) < 1e-15
-    assert abs(st["alpha_hat"] - (math.pi - st["beta2"])) < 1e-15
+def test_state_matches_printed_triangle_relations_and_3d_chain():
+    """spring_state's haversine forms vs the printed cosine/sine rules eq:cosq1sk,
+    eq:cosbeta1L, and alpha_hat_1 vs beta_2 measured on a chain of 3D reference slits."""
+    from numeric.reference import reference_angles
+    xv = mpmath.mpf("-0.3")
+    st = spring_state(_with_K(GENERAL, 1.0), xv, dps=40)
+    a1, b1, c1, d1 = GENERAL[0]
+    with mpmath.workdps(50):
+        A, D, ah, q = mpmath.mpf(a1), mpmath.mpf(d1), st["alpha_hat"], st["q1"]   # K = 1
+        tol = mpmath.mpf(10) ** -35
+        cos_q = mpmath.cos(A) * mpmath.cos(D) + mpmath.sin(A) * mpmath.sin(D) * mpmath.cos(ah)
+        assert abs(mpmath.cos(q) - cos_q) < tol                                    # eq:cosq1sk
+        sin_l = mpmath.sin(ah) * mpmath.sin(D) / mpmath.sin(q)
+        cos_l = (mpmath.cos(D) - mpmath.cos(A) * mpmath.cos(q)) / (mpmath.sin(A) * mpmath.sin(q))
+        assert abs(mpmath.sin(st["beta1L"]) - sin_l) < tol                         # eq:cosbeta1L
+        assert abs(mpmath.cos(st["beta1L"]) - cos_l) < tol
+        beta = mpmath.acos(xv)
+        for s in (GENERAL[3], GENERAL[2], GENERAL[1]):   # alpha_i = pi - beta_{i+1}
+            beta = reference_angles(*s, 1, mpmath.pi - beta, dps=50)[1]
+        assert abs(st["beta2"] - beta) < tol
+        assert abs(st["alpha_hat"] - (mpmath.pi - beta)) < tol
 
 
 @pytest.mark.parametrize("slits, x, kw, msg", [
@@ -166,3 +183,14 @@ def test_full_digits_at_default_global_precision():
     with mpmath.workdps(60):
         ref = vector_elongation(GENERAL, 1, mpmath.mpf(-1) / 2, dps=50) ** 2 / 2
         assert abs(E - ref) <= mpmath.mpf(10) ** -40 * ref
+
+
+@pytest.mark.parametrize("dps", [None, 30])
+@pytest.mark.parametrize("x, shown", [(None, "got None"), ("abc", "got the text 'abc'"),
+                                      (1j, "got 1j (a complex)")])
+def test_non_number_x_is_a_clear_value_error(x, shown, dps):
+    # used to be TypeError (None, complex) or "could not convert string to float"
+    with pytest.raises(ValueError, match=r"x = cos\(beta_1\) must be a finite real number in "
+                                         r"\[-1, 1\]") as err:
+        single_spring_energy(GENERAL, x, dps=dps, K=1)
+    assert str(err.value).endswith(shown)

@@ -194,3 +194,20 @@ def test_bad_input_raises(args, msg):
 def test_map_rejects_unequal_sums():
     with pytest.raises(ValueError, match="a \\+ b = c \\+ d"):
         E.ellipse_from_slit(0.3, 0.4, 0.5, 0.3, 1.0, 0.2, dps=20)
+
+
+@pytest.mark.parametrize("pos, bad, shown", [(4, float("nan"), "K must be a finite real number"),
+                                             (0, None, "f must be a finite real number"),
+                                             (1, "abc", "l must be a finite real number"),
+                                             (2, float("inf"), "theta1 must be a finite real")])
+def test_non_numbers_raise_value_error_not_nan(pos, bad, shown):
+    """K = NaN used to give NaN silently; None a TypeError; text 'could not convert ...'."""
+    args = [0.3, 0.8, 1.0, -2.0, 1.0]
+    args[pos] = bad
+    for fn in (E.gbar_second_tf, E.ellipse_angles, E.ellipse_sides, E.tf_values):
+        with pytest.raises(ValueError, match=shown):
+            fn(*args)
+    with pytest.raises(ValueError, match="K must be a finite real number"):
+        E.ellipse_from_slit(0.3, 0.4, 0.5, 0.2, float("nan"), 0.2)
+    with pytest.raises(ValueError, match=r"cos\(alpha\) must be a finite real number"):
+        E.ellipse_from_slit(0.3, 0.4, 0.5, 0.2, 1, None)

@@ -15,7 +15,7 @@ import sqk_symbolic.loop as L
 from numeric.reference import reference_angles, reference_gbar
 from tests.strategies import loop_points, slit_points, x_range
 
-KINDS = ("tiny", "small", "moderate", "near_max")      # K = 0 is rejected by the spherical forms
+KINDS = ("zero", "tiny", "small", "moderate", "near_max")
 R = sp.Rational
 
 
@@ -86,8 +86,12 @@ def test_gbar_second_matches_diff_and_is_positive(p):
         fd2 = mpmath.diff(f, mpmath.mpf(x.p) / x.q, 2)
         got = mpmath.mpf(str(sp.N(L.gbar_second(*args, x), 40)))
         assert close(got, fd2, mpmath.mpf(10) ** -18), (p, got, fd2)
-        # SM Sec. III claims g_i'' = gbar''(-x) > 0; numeric evidence at this point
-        assert got > 0
+        # SM Sec. III claims g_i'' = gbar''(-x) > 0 (K > 0); numeric evidence at this point.
+        # In the plane a parallelogram (a = c, b = d) has gbar(x) = -x, so only >= 0 there.
+        if p.slit.K > 0:
+            assert got > 0
+        else:
+            assert got > -mpmath.mpf(10) ** -18
 
 
 @pytest.mark.parametrize("sides", [
@@ -160,8 +164,8 @@ def test_symbolic_arguments():
 
 @pytest.mark.parametrize("call, match", [
     (lambda: L.gbar(1, 2, 2, R(11, 10), 1, 0), "a \\+ b = c \\+ d"),
-    (lambda: L.gbar(1, 2, 2, 1, 0, 0), "K must be > 0"),
-    (lambda: L.gbar(1, 2, 2, 1, -1, 0), "K must be > 0"),
+    (lambda: L.gbar(1, 2, 2, 1, -1, 0), "K must be >= 0"),
+    (lambda: L.gbar(1, 2, 2, 1, R(-1, 10**60), 0), "K must be >= 0|too close to 0"),
     (lambda: L.gbar(1, 2, 2, 1, 4, 0), "pi/sqrt\\(K\\)"),
     (lambda: L.gbar(-1, 2, 2, -1, 1, 0), "must be > 0"),
     (lambda: L.gbar(1, 2, 2, 1, R(1, 4), R(11, 10)), "\\[-1, 1\\]"),
@@ -186,3 +190,61 @@ def test_doctests():
     for mod in (L, A):
         res = doctest.testmod(mod)
         assert res.failed == 0 and res.attempted > 0
+
+
+@pytest.mark.slow
+@settings(max_examples=200, deadline=None)
+@given(slit_points(kinds=KINDS))
+def test_gbar_matches_reference_sweep(p):
+    test_gbar_matches_reference.hypothesis.inner_test(p)
+
+
+@pytest.mark.slow
+@settings(max_examples=80, deadline=None)
+@given(slit_points(kinds=KINDS, x_kinds=("interior", "near_compact", "near_lower")))
+def test_gbar_prime_sweep(p):
+    test_gbar_prime_matches_diff.hypothesis.inner_test(p)
+
+
+@pytest.mark.slow
+@settings(max_examples=60, deadline=None)
+@given(loop_points(kinds=KINDS))
+def test_loop_sweep(lp):
+    test_loop_function_matches_reference_composition.hypothesis.inner_test(lp)
+
+
+@pytest.mark.slow
+@settings(max_examples=40, deadline=None)
+@given(slit_points(kinds=KINDS, x_kinds=("interior",)))
+def test_gbar_second_sweep(p):
+    test_gbar_second_matches_diff_and_is_positive.hypothesis.inner_test(p)
+
+
+def test_gbarvalue_doit_is_the_explicit_form():
+    s = [(1, 2, 2, 1), (R(1, 2), R(3, 2), R(6, 5), R(4, 5))]
+    v = L.loop_function(s, R(1, 3), R(1, 5))
+    assert isinstance(v, L.GbarValue)
+    explicit = v.doit()
+    assert not explicit.has(L.GbarValue)
+    assert abs(explicit.evalf(40) - v.evalf(40)) < sp.Float(10) ** -38
+
+
+@pytest.mark.parametrize("sides", [(R(1, 2), R(3, 2), R(6, 5), R(4, 5)), (1, 1, 1, 1), (R(3, 10), R(9, 10), R(9, 10), R(3, 10))])
+@pytest.mark.parametrize("x", [R(-1, 3), R(1, 2), R(99, 100), 1])
+def test_planar_limit_is_continuous(sides, x):
+    """K = 0 (plane forms) against K = 1e-30 (spherical forms): continuous to ~1e-30."""
+    for fn in (L.gbar, L.gbar_prime, L.gbar_second):
+        flat = fn(*sides, 0, x).evalf(40)
+        curved = fn(*sides, R(1, 10**30), x).evalf(60)
+        assert abs(flat - curved) < sp.Float(10) ** -25 * (1 + abs(flat)), (fn.__name__, flat, curved)
+
+
+def test_planar_mp_evaluation_matches_reference():
+    """The cancellation-free K = 0 evaluation of GbarValue (used inside loops) vs reference."""
+    s = [(R(1, 2), R(3, 2), R(6, 5), R(4, 5)), (R(3, 10), R(9, 10), R(9, 10), R(3, 10))] * 2
+    v = L.loop_function(s, 0, R(-9, 10))
+    with mpmath.workdps(50):
+        y = mpmath.mpf(-9) / 10
+        for sl in reversed(s):
+            y = reference_gbar(*sl, 0, -y, dps=60)
+        assert abs(mpmath.mpf(str(v.evalf(50))) - y) < mpmath.mpf(10) ** -40

@@ -13,10 +13,11 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from numeric.reference import reference_angles, reference_gbar
+from numeric.reference import reference_angles
 from sqk_symbolic import ellipse as E
 from sqk_symbolic import planar as Pl
 from tests.strategies import SHAPE_KINDS, slit_points, x_range
+from tests.test_symbolic_ellipse import _fd_second as _fd_second_spherical
 
 
 def _x_range0(sides):
@@ -27,11 +28,8 @@ def _x_range0(sides):
 
 
 def _fd_second(sides, x0, lo, hi, K=0):
-    with mpmath.workdps(50):
-        x0 = mpmath.mpf(x0)
-        h = mpmath.mpf("1e-5") * min(x0 - lo, hi - x0)
-        g = lambda x: reference_gbar(*sides, K, x, dps=90)
-        return mpmath.diff(g, x0, 2, h=h)
+    """The 50-digit central difference of tests/test_symbolic_ellipse.py (planar: K = 0)."""
+    return _fd_second_spherical(sides, K, x0, lo, hi)
 
 
 @st.composite
@@ -162,3 +160,15 @@ def test_wrong_planar_form_is_detected():
 def test_planar_bad_input(args, msg):
     with pytest.raises(ValueError, match=msg):
         Pl.planar_gbar_second_tf(*args, dps=20)
+
+
+def test_planar_tf_values_match_printed_templates():
+    """planar_tf_values (mpmath transcription of eq:supp-pl-tfi) vs the SymPy template
+    planar_tf_printed evaluated at the same point: the two transcriptions are tied."""
+    import sympy as sp
+    f, l, th1, th2 = sp.Rational(3, 10), sp.Rational(4, 5), sp.Rational(11, 10), sp.Rational(-21, 10)
+    vals = {Pl.P.f: f, Pl.P.s1: sp.sin(th1), Pl.P.c1: sp.cos(th1),
+            Pl.P.s2: sp.sin(th2), Pl.P.c2: sp.cos(th2)}
+    num = Pl.planar_tf_values(f, l, th1, th2, dps=40)
+    for t_sym, t_num in zip(Pl.planar_tf_printed(), num):
+        assert abs(sp.N(t_sym.subs(vals), 45) - sp.Float(mpmath.nstr(t_num, 40), 45)) < 1e-35
