@@ -89,7 +89,7 @@ def rows(quick: bool = False) -> list[dict]:
     m5 = SpringModel.from_tessellation(tess5)
     cos5 = list(np.linspace(-1, 1, steps5 + 1))
     t0 = time.perf_counter()
-    rec5 = energy_path(m5, cos5, configurations=False)
+    rec5 = energy_path(m5, cos5, configurations=False, progress=False)
     t5 = time.perf_counter() - t0
     out.append(dict(task="energy path", size="5x5", steps=steps5, unknowns=2 * m5.V - 3,
                     seconds=t5, per_step=t5 / steps5,
@@ -102,7 +102,7 @@ def rows(quick: bool = False) -> list[dict]:
     cos12 = list(np.linspace(-1, 1, steps12 + 1))
     if quick:
         cos12 = cos12[:steps12 // 2 + 1]       # same step size, first half of the path
-    rec12 = energy_path(m12, cos12, configurations=False)
+    rec12 = energy_path(m12, cos12, configurations=False, progress=False)
     t12 = time.perf_counter() - t0
     n12 = len(cos12) - 1
     out.append(dict(task="energy path", size="12x12", steps=n12, unknowns=2 * m12.V - 3,

@@ -74,6 +74,9 @@ def design(tess, cos_omega_star, kbar=None, maxiter=200, ftol=1e-12, bounds=(0.0
         raise DesignError(str(exc)) from None
     if not (math.isfinite(x_star) and -1 < x_star <= 1):
         raise DesignError(f"cos(omega*) must lie in (-1, 1], got {cos_omega_star!r}")
+    for name, v in (("maxiter", maxiter),):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+            raise DesignError(f"{name} must be a positive integer, got {v!r}")
     if tess.M < 3 or tess.N < 3:
         raise DesignError("strips (M or N = 2) are compatible at every state; nothing to design")
     M, N = tess.M, tess.N
@@ -83,7 +86,16 @@ def design(tess, cos_omega_star, kbar=None, maxiter=200, ftol=1e-12, bounds=(0.0
     if kbar is None:
         kbar_b, kbar_d = kb0.copy(), kd0.copy()
     else:
-        kbar_b = np.broadcast_to(np.asarray(kbar, dtype=float), shape).copy()
+        try:
+            kbar = real_input_float(kbar, "kbar", "(0, 1) (scalar or (M-1, N-1) array)")
+        except ValueError as exc:
+            raise DesignError(str(exc)) from None
+        if kbar.ndim not in (0, 2) or (kbar.ndim == 2 and kbar.shape != shape):
+            raise DesignError(f"kbar must be a scalar or an array of shape (M-1, N-1) = {shape}, "
+                              f"got shape {kbar.shape}")
+        kbar_b = np.broadcast_to(kbar, shape).copy()
+        if np.any(kbar_b <= 0) or np.any(kbar_b >= 1):
+            raise DesignError("kbar (the reference cut ratios) must lie in (0, 1)")
         kbar_d = kbar_b.copy()
     ref = np.concatenate([kbar_b.ravel(), kbar_d.ravel()])
     z0 = np.concatenate([kb0.ravel(), kd0.ravel()])

@@ -372,6 +372,18 @@ class SpringModel:
         return eta(Y[self.f2], Y[self.x1], Y[self.f1], self.K)
 
     # -- energy ------------------------------------------------------------------------
+    def _springs(self, Y):
+        """Spring vectors d = y_I - y_J (S, 3), chord lengths l and forces k (l - l0) d / l."""
+        d = Y[self.I] - Y[self.J]
+        l = np.sqrt(np.einsum("ij,ij->i", d, d))
+        return d, l, (self.k * (l - self.l0) / l)[:, None] * d
+
+    def _spring_hessians(self, d, l):
+        """Per-spring 3x3 Hessian blocks k [e e^T + (1 - l0/l)(I - e e^T)], e = d/l."""
+        e = d / l[:, None]
+        ee = e[:, :, None] * e[:, None, :]
+        return self.k[:, None, None] * (ee + (1 - self.l0 / l)[:, None, None] * (np.eye(3)[None] - ee))
+
     def energy(self, Y):
         """E(Y) of eq:supp-sp-energy (chord lengths), float64."""
         d = Y[self.I] - Y[self.J]
@@ -380,22 +392,19 @@ class SpringModel:
 
     def energy_grad(self, Y):
         """Euclidean gradient dE/dY, shape (V, 3)."""
-        d = Y[self.I] - Y[self.J]
-        l = np.sqrt(np.einsum("ij,ij->i", d, d))
-        f = (self.k * (l - self.l0) / l)[:, None] * d
-        g = np.zeros_like(Y)
-        np.add.at(g, self.I, f)
-        np.add.at(g, self.J, -f)
+        return self._assemble(self._springs(Y)[2])
+
+    def _assemble(self, f):
+        """Sum spring forces f (S, 3) onto the vertices: +f at I, -f at J."""
+        g = np.zeros((self.V, 3))
+        for c in range(3):
+            g[:, c] = np.bincount(self.I, f[:, c], self.V) - np.bincount(self.J, f[:, c], self.V)
         return g
 
     def energy_hess(self, Y):
         """Euclidean Hessian d2E/dY2 as a sparse (3V, 3V) matrix."""
-        d = Y[self.I] - Y[self.J]
-        l = np.sqrt(np.einsum("ij,ij->i", d, d))
-        e = d / l[:, None]
-        ee = e[:, :, None] * e[:, None, :]
-        eye = np.eye(3)[None]
-        h = self.k[:, None, None] * (ee + (1 - self.l0 / l)[:, None, None] * (eye - ee))
+        d, l, _ = self._springs(Y)
+        h = self._spring_hessians(d, l)
         rows, cols, vals = [], [], []
         ii = np.arange(3)
         for a, b, s in ((self.I, self.I, 1), (self.J, self.J, 1), (self.I, self.J, -1),
@@ -482,12 +491,8 @@ class SpringModel:
         D = self.chart(Y)
         pat = self._pattern()
         V = self.V
-        d = Y[self.I] - Y[self.J]
-        l = np.sqrt(np.einsum("ij,ij->i", d, d))
-        f = (self.k * (l - self.l0) / l)[:, None] * d
-        gE = np.zeros_like(Y)
-        for c in range(3):
-            gE[:, c] = np.bincount(self.I, f[:, c], V) - np.bincount(self.J, f[:, c], V)
+        d, l, f = self._springs(Y)
+        gE = self._assemble(f)
         th, gth9, Hth9 = _theta_derivs(self._x9(Y), self.sK, self.sigma, self.n0,
                                        order=2 if need_matrix else 1)
         trip = (self.x1, self.f2, self.f1)
@@ -501,9 +506,7 @@ class SpringModel:
         out = dict(D=D, g=g, a=a, r=r, theta=th, free=pat["free"])
         if not need_matrix:
             return out
-        e = d / l[:, None]
-        ee = e[:, :, None] * e[:, None, :]
-        h = self.k[:, None, None] * (ee + (1 - self.l0 / l)[:, None, None] * (np.eye(3) - ee))
+        h = self._spring_hessians(d, l)
         DI, DJ = D[self.I], D[self.J]
         hDI = h @ DI.transpose(0, 2, 1)
         hDJ = h @ DJ.transpose(0, 2, 1)
@@ -619,6 +622,15 @@ class SpringModel:
             return None
         return self.vertices_from_corners(corners)
 
+    def _from_kinematic(self, theta):
+        """Newton at opening theta started from the kinematic deployment: the accepted
+        (Y, lam, info, theta) or None."""
+        Yk = self.kinematic_start(theta)
+        if Yk is None:
+            return None
+        Yn, ln, inf = self.newton(Yk, 0.0, theta, maxit=60)
+        return (Yn, ln, inf, theta) if inf["converged"] else None
+
     def _escape(self, Y, lam, state, cur, tgt, step=0.02):
         """Leave a branch that lost stability (fold or symmetry-breaking bifurcation).
 
@@ -681,12 +693,7 @@ class SpringModel:
                 if cur == 0.0:
                     # small first step: the relaxed deployment is close to the branch only
                     # near the compact state (its hinge gaps grow with the opening)
-                    first = min(tgt, self.first_step)
-                    Yk = self.kinematic_start(first)
-                    if Yk is not None:
-                        Yn, ln, inf = self.newton(Yk, 0.0, first, maxit=60)
-                        if inf["converged"]:
-                            accepted = (Yn, ln, inf, first)
+                    accepted = self._from_kinematic(min(tgt, self.first_step))
                 if accepted is None:
                     dts, dls = self.tangent(state)
                     for _ in range(max_halvings):
@@ -705,11 +712,7 @@ class SpringModel:
                     if accepted is not None:
                         self.jumps.append(-math.cos(cur))
                 if accepted is None:
-                    Yk = self.kinematic_start(tgt)
-                    if Yk is not None:
-                        Yn, ln, inf = self.newton(Yk, 0.0, tgt, maxit=60)
-                        if inf["converged"]:
-                            accepted = (Yn, ln, inf, tgt)
+                    accepted = self._from_kinematic(tgt)
                 if accepted is None:
                     raise ConvergenceError(f"continuation stalled at theta = {cur:.6g} "
                                            f"(cos(omega) = {-math.cos(cur):.6g})")
@@ -1034,7 +1037,34 @@ def _as_model(obj):
     return SpringModel.from_tessellation(obj)
 
 
-def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, progress=None,
+def _progress_bar(progress):
+    """(callback, bar) for :func:`energy_path`: a tqdm bar on stderr that appears only when
+    the path takes more than 1 s (``progress=True``), the caller's callable, or nothing."""
+    if progress is None or progress is False:
+        return None, None
+    if callable(progress) and progress is not True:
+        return progress, None
+    if progress is not True:
+        raise ValueError(f"progress must be True, False, None or a callable, got {progress!r}")
+    import sys
+
+    try:
+        from tqdm import tqdm
+    except ImportError:       # a declared dependency; without it the path runs silently
+        return None, None
+    bar = tqdm(total=2.0, delay=1.0, leave=False, file=sys.stderr, desc="energy path",
+               bar_format="{l_bar}{bar}| {elapsed}{postfix}")
+    last = [-1.0]
+
+    def update(c):
+        bar.update(max(0.0, c - last[0]))
+        bar.set_postfix_str(f"{c:+.3f}", refresh=False)
+        last[0] = c
+
+    return update, bar
+
+
+def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, progress=True,
                 configurations=True, spectrum=0):
     """Energy along the deployment path from cos(omega) = -1.
 
@@ -1046,7 +1076,9 @@ def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, pr
     dps : None (float64) or digits; with an int, the states listed in ``polish`` (indices
         into cos_omegas, default all) are refined with mpmath and the record's numbers are
         mpmath values.
-    progress : optional callable(cos_omega) called after every continuation step.
+    progress : True (default): a tqdm progress bar on stderr, shown only if the path takes
+        more than 1 s; a callable(cos_omega) called after every continuation step instead;
+        None or False: nothing.
     spectrum : k > 0 stores the k lowest eigenvalues of the gauge-fixed Hessian of the
         Lagrangian (``record.extra["spectrum"]``) and of its restriction to the constraint
         tangent space (``record.extra["spectrum_constrained"]``), see :func:`hessian_spectrum`.
@@ -1060,10 +1092,18 @@ def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, pr
     if model != "multispring":
         raise ValueError(f"model must be 'multispring' or 'single-spring', got {model!r}")
     m = _as_model(tess)
-    targets = [math.pi - math.acos(max(-1.0, min(1.0, c))) for c in cos_list]
-    cb = None
-    if progress is not None:
-        cb = lambda th: progress(-math.cos(th))  # noqa: E731
+    targets = [math.pi - math.acos(c) for c in cos_list]
+    update, bar = _progress_bar(progress)
+    try:
+        return _multispring_path(m, cos_list, targets, dps, polish, update, configurations,
+                                 spectrum)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _multispring_path(m, cos_list, targets, dps, polish, update, configurations, spectrum):
+    cb = None if update is None else (lambda th: update(-math.cos(th)))  # noqa: E731
     out = []
     for idx, (c, (tgt, Y, lam, info)) in enumerate(zip(cos_list, m.follow(targets, progress=cb))):
         E = m.energy(Y)
@@ -1114,7 +1154,7 @@ def hessian_spectrum(tess, cos_omega, k=6, constrained=False, state=None):
     Returns a numpy array of eigenvalues (ascending).
     """
     m = _as_model(tess)
-    tgt = math.pi - math.acos(max(-1.0, min(1.0, float(cos_omega))))
+    tgt = math.pi - math.acos(_cos_list([cos_omega])[0])
     if state is None:
         *_, (t_, Y, lam, info) = list(m.follow([tgt]))
     else:

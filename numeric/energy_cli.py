@@ -161,12 +161,22 @@ def main(argv=None):
     if args.steps < 1:
         print("sqk energy: --steps must be >= 1", file=sys.stderr)
         return 2
+    bad = [cs for cs in designs or () if not -1 < cs <= 1]
+    if bad:
+        print(f"sqk energy: --design values cos(omega*) must lie in (-1, 1], got {bad[0]:g}",
+              file=sys.stderr)
+        return 2
+    from .energy import ConvergenceError
+
     try:
         curves = compute_curves(args.M, args.N, side, Ks, kb, kd, args.steps, args.model,
                                 args.dps, designs, progress=not args.no_progress)
     except ValueError as exc:
         print(f"sqk energy: {exc}", file=sys.stderr)
         return 2
+    except ConvergenceError as exc:
+        print(f"sqk energy: the energy minimisation did not converge: {exc}", file=sys.stderr)
+        return 1
     header = "cos_omega  " + "  ".join(f"{_label(c):>22s}" for c in curves)
     print(header)
     n = len(curves[0]["records"])

@@ -340,7 +340,12 @@ def _real_or_pattern_error(value, name, allowed):
 
 
 def _ratio_grid(k, M, N, name):
-    arr = np.asarray(k, dtype=float)
+    from .slit import real_input_float
+
+    try:
+        arr = real_input_float(k, f"cut ratio {name}", "(0, 1) (scalar or (M-1, N-1) array)")
+    except ValueError as exc:
+        raise InfeasiblePatternError(str(exc)) from None
     if arr.ndim == 0:
         arr = np.full((M - 1, N - 1), float(arr))
     if arr.shape != (M - 1, N - 1):

@@ -21,7 +21,7 @@ wrapped without a second rounding to the caller's current precision.  Print them
 >>> r = result(y, 50)
 >>> mpmath.nstr(r, 50)
 '1.4142135623730950488016887242096980785696718753769'
->>> mpmath.mp.dps == before
+>>> before == mpmath.mp.dps
 True
 """
 from __future__ import annotations

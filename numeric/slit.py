@@ -208,6 +208,10 @@ def real_input_float(x, name, allowed):
 
     Rejects None, bools, non-numeric strings, complex numbers and NaN/inf (never a silent NaN).
     """
+    if type(x) is float:  # fast path of the scalar float evaluations
+        if math.isfinite(x):
+            return np.float64(x)
+        raise ValueError(f"{name} must be a finite real number in {allowed}, got {x!r}")
     if x is None or isinstance(x, (bool, np.bool_, complex)):
         raise _not_real(name, x, allowed)
     try:

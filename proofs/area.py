@@ -135,5 +135,5 @@ def _dome():
     ]
     if not ok:
         return failed("ratio not near 2.0", *lines)
-    return checked("evaluation of the proved closed forms at 15 digits (the paper's value is "
-                   "a rounded number)", *lines)
+    return checked("numeric: one point (s = 0.465 pi, h = 1.2, r = 1), the proved closed forms "
+                   "evaluated at 15 digits (the paper's value is a rounded number)", *lines)

@@ -464,8 +464,11 @@ def _gi():
         "gbar' = -sin D sin(beta) sin(delta)/(sin B sin(alpha) sin(gamma)) < 0 (eq:supp-sp-dg: all sines > 0),",
         "so g_i' > 0; gbar'' > 0 (convexity.gbar) at every point, in particular at -y: g_i'' > 0.",
     ]
-    good = ok and st_dgi == "proved" and st_ddgi == "proved"
-    return (proved if good else checked if ok else failed)("chain rule (SymPy) + sign argument", *lines)
+    # as strong as the weakest citation: numeric ("checked") citations give a checked step
+    cited = (st_dgi, st_ddgi)
+    status = (proved if ok and all(c == "proved" for c in cited) else
+              checked if ok and all(c in ("proved", "checked") for c in cited) else failed)
+    return status("chain rule (SymPy) + sign argument", *lines)
 
 
 @_step("convexity.composition", equation="eq:sp-comp",

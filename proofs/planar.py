@@ -284,7 +284,7 @@ def _parallelogram():
     good = ok and sp.simplify(ge - x) == 0
     if good and st_loop == "proved":
         return proved("substitution + cited Moebius loop", *lines)
-    return (checked if good else failed)("substitution; Moebius citation not available", *lines)
+    return failed("substitution; the cited Moebius loop is not proved", *lines)
 
 
 @_step("convexity.planar", equation="eq:supp-pl-ddgp",

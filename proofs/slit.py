@@ -74,5 +74,6 @@ _step("slit.kgbar", "eq:kgbar",
       "kbar_g = sin(beta) sin(delta) sin D / (sin^2(alpha) sin^2(gamma) sin^2 B sin C) > 0", S.kgbar)
 _step("slit.ddgi", "eq:supp-sp-ddgi", "g_i''(y) = gbar''(-y)", S.ddgi)
 _step("slit.planar", None,
-      "K = 0: the plane forms of gbar, gbar', gbar'' used by sqk_symbolic.loop (limit of the above)",
+      "K = 0: the plane forms of gbar, gbar', gbar'' used by sqk_symbolic.loop (plane cosine rules) "
+      "are consistent and gbar'' = d gbar'/dx, gbar' = d gbar/dx",
       S.planar_check)

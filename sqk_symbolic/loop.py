@@ -98,8 +98,9 @@ class _Params:
                 raise ValueError(f"side length {name} must be < pi/sqrt(K), got {name} = {v}, K = {K}")
         gap = a + b - c - d       # no simplify: a numeric gap is decided by evaluation below
         if gap.is_number and gap != 0:
-            tol = _FLOAT_TOL * sp.N(abs(a + b) + 1, 20) if _has_float(a, b, c, d) else _TOL
-            if abs(sp.N(gap, 60)) > tol:
+            inexact = _has_float(a, b, c, d)
+            tol = _FLOAT_TOL * sp.N(abs(a + b) + 1, 20) if inexact else _TOL
+            if (gap.is_Rational and not inexact) or abs(sp.N(gap, 60)) > tol:
                 raise ValueError(f"slit sides must satisfy a + b = c + d, got a + b - c - d = {sp.N(gap, 15)}")
         self.lengths = (a, b, c, d)
         self.K = K
@@ -268,6 +269,17 @@ class GbarValue(sp.Function):
         raise ValueError(f"gbar: could not reach {dps} digits (argument too close to a singular point)")
 
 
+def _radicand(ctx, rad, dps):
+    """The radicand of r W, with round-off below 0 at gamma = pi clamped to 0; a clearly
+    negative one (no void: the argument left the feasible range) is a ValueError, not a
+    complex value."""
+    if rad >= 0:
+        return rad
+    if rad > -ctx.mpf(10) ** (-dps):
+        return ctx.zero
+    raise ValueError("gbar: no convex void at this argument (gamma > pi, outside the feasible range)")
+
+
 def _gbar_mp(P, x, dps):
     """gbar at x in mpmath, in a cancellation-free form (a + b = c + d used):
 
@@ -283,9 +295,7 @@ def _gbar_mp(P, x, dps):
         if P.planar:
             u = 2 * A * D * (1 - xv)
             e2 = (A - D) ** 2 + u
-            rad = 2 * A * D * (1 + xv) * (4 * B * C - u)
-            if rad < 0:
-                rad = ctx.zero if rad > -ctx.mpf(10) ** (-dps) else rad
+            rad = _radicand(ctx, 2 * A * D * (1 + xv) * (4 * B * C - u), dps)
             num = (2 * A * (A - D) + u) * (2 * B * (D - A) + u) - 2 * A * D * (1 - xv) * ctx.sqrt(rad)
             return result(num / (4 * A * B * e2), dps)
         sA, sB, sC, sD = ctx.sin(A), ctx.sin(B), ctx.sin(C), ctx.sin(D)
@@ -297,9 +307,7 @@ def _gbar_mp(P, x, dps):
         one_m_ce = 2 * ctx.sin((A - D) / 2) ** 2 + u
         one_p_ce = 2 - one_m_ce
         num = (sB * ctx.sin(B - C) + cB * u) * (sA * ctx.sin(A - D) + cA * u)
-        rad = sA * sD * (1 + xv) * (2 * sB * sC - u)
-        if rad < 0:
-            rad = ctx.zero if rad > -ctx.mpf(10) ** (-dps) else rad
+        rad = _radicand(ctx, sA * sD * (1 + xv) * (2 * sB * sC - u), dps)
         rw = omx * ctx.sqrt(rad)
         val = (num - sA * sD * rw) / (sA * sB * one_m_ce * one_p_ce)
         return result(val, dps)
@@ -326,17 +334,25 @@ def gbar(a, b, c, d, K, x):
     (same value, linear-time ``evalf``).
 
     >>> import sympy as sp
-    >>> round(float(gbar(1, 2, 2, 1, sp.Rational(1, 4), 0)), 12)
+    >>> round(float(gbar(1, 2, 2, 1, sp.Rational(1, 4), 0)), 12)   # reference_gbar: same digits
     -0.578604148143
     """
+    return _closed_form("gbar", 0, a, b, c, d, K, x)
+
+
+def _closed_form(name, order, a, b, c, d, K, x):
+    """Validate, then the exact endpoint limit, a :class:`GbarValue` (gbar of a large x) or
+    the template ``name`` (derivative ``order`` of gbar) at x."""
     P = _params(a, b, c, d, K)
     x = _check_x(P, x)
-    end = _endpoint(P, x, 0)
+    end = _endpoint(P, x, order)
     if end is not None:
         return end
-    if _large(x):
+    if order:
+        _check_gamma(P, x)
+    elif _large(x):
         return GbarValue(*P.lengths, P.K, x)
-    return _template("gbar", P, x)
+    return _template(name, P, x)
 
 
 def gbar_prime(a, b, c, d, K, x):
@@ -348,25 +364,13 @@ def gbar_prime(a, b, c, d, K, x):
     >>> round(float(gbar_prime(1, 2, 2, 1, sp.Rational(1, 4), 0)), 12)   # mpmath.diff of the reference
     -0.513932099663
     """
-    P = _params(a, b, c, d, K)
-    x = _check_x(P, x)
-    end = _endpoint(P, x, 1)
-    if end is not None:
-        return end
-    _check_gamma(P, x)
-    return _template("gbar_prime", P, x)
+    return _closed_form("gbar_prime", 1, a, b, c, d, K, x)
 
 
 def gbar_second(a, b, c, d, K, x):
     """d^2 cos(beta)/d cos(alpha)^2 = kbar_g * [bracket] (eq:supp-sp-ddg, eq:kgbar), the
     sines and cosines of beta, gamma, delta written through x; exact limit at x = 1."""
-    P = _params(a, b, c, d, K)
-    x = _check_x(P, x)
-    end = _endpoint(P, x, 2)
-    if end is not None:
-        return end
-    _check_gamma(P, x)
-    return _template("gbar_second", P, x)
+    return _closed_form("gbar_second", 2, a, b, c, d, K, x)
 
 
 def loop_function(slits, K, x):

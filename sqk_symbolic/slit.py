@@ -143,13 +143,22 @@ def closed_forms():
     sin_d = (sA * sD * r * (cB - cC * ce) + (cA - cD * ce) * W) / (sC * sD * se2)
     cos_g = (ce - cB * cC) / (sB * sC)
     sin_g = W / (sB * sC)
+    return dict(ce=ce, se2=se2, G1=G1, G2=G2,
+                **_angle_forms((sA, sB, sC, sD), cos_b, sin_b, cos_g, sin_g, cos_d, sin_d))
+
+
+def _angle_forms(sides, cos_b, sin_b, cos_g, sin_g, cos_d, sin_d):
+    """gbar, gbar' (eq:supp-sp-dg), kbar_g (eq:kgbar), the bracket and gbar''
+    (eq:supp-sp-ddg) from the angles; ``sides`` = the sines (s_A, s_B, s_C, s_D) of the
+    scaled lengths, or in the plane the lengths (a, b, c, d) (their K -> 0 limit after
+    division by sqrt K; every formula is homogeneous of degree 0 or -2 in them)."""
+    sA, sB, sC, sD = sides
     gp = -sD * sin_b * sin_d / (sB * r * sin_g)
     kg = sin_b * sin_d * sD / (r**2 * sin_g**2 * sB**2 * sC)
     br = ddg_bracket(sA * sD * r, sA * sB * sin_b, sB * sC * sin_g, sC * sD * sin_d,
                      sA * sD * x, sA * sB * cos_b, sB * sC * cos_g, sC * sD * cos_d)
-    return dict(ce=ce, se2=se2, G1=G1, G2=G2, cos_alpha=x, sin_alpha=r,
-                cos_beta=cos_b, sin_beta=sin_b, cos_gamma=cos_g, sin_gamma=sin_g,
-                cos_delta=cos_d, sin_delta=sin_d, gbar=cos_b, gbar_prime=gp,
+    return dict(cos_alpha=x, sin_alpha=r, cos_beta=cos_b, sin_beta=sin_b, cos_gamma=cos_g,
+                sin_gamma=sin_g, cos_delta=cos_d, sin_delta=sin_d, gbar=cos_b, gbar_prime=gp,
                 kgbar=kg, bracket=br, gbar_second=kg * br)
 
 
@@ -178,13 +187,8 @@ def planar_forms():
     sin_d = (2 * pa * pd * r * (pc**2 + e2 - pb**2) + (pd**2 + e2 - pa**2) * W) / (4 * pc * pd * e2)
     cos_g = (pb**2 + pc**2 - e2) / (2 * pb * pc)
     sin_g = W / (2 * pb * pc)
-    gp = -pd * sin_b * sin_d / (pb * r * sin_g)
-    kg = sin_b * sin_d * pd / (r**2 * sin_g**2 * pb**2 * pc)
-    br = ddg_bracket(pa * pd * r, pa * pb * sin_b, pb * pc * sin_g, pc * pd * sin_d,
-                     pa * pd * x, pa * pb * cos_b, pb * pc * cos_g, pc * pd * cos_d)
-    return dict(e2=e2, G2=G2, cos_alpha=x, sin_alpha=r, cos_beta=cos_b, sin_beta=sin_b,
-                cos_gamma=cos_g, sin_gamma=sin_g, cos_delta=cos_d, sin_delta=sin_d,
-                gbar=cos_b, gbar_prime=gp, kgbar=kg, bracket=br, gbar_second=kg * br)
+    return dict(e2=e2, G2=G2,
+                **_angle_forms((pa, pb, pc, pd), cos_b, sin_b, cos_g, sin_g, cos_d, sin_d))
 
 
 @lru_cache(maxsize=None)
@@ -213,6 +217,8 @@ def planar_check():
         "|F1F2|^2 from X1 and from X2 (plane eq:supp-sp-cos-2): " + focal.describe(lab),
         "d gbar/dx - [K -> 0 form of eq:supp-sp-dg]: " + d1.describe(lab),
         "d gbar'/dx - [K -> 0 form of kbar_g * bracket, eq:supp-sp-ddg]: " + d2.describe(lab),
+        "Not part of this step: that these forms are the K -> 0 limit of the spherical ones (only",
+        "tested numerically, K = 0 against K = 1e-30, in tests/test_symbolic_loop.py).",
     )
     ok = all(z.is_zero for z in (unit_b, unit_d, focal, d1, d2))
     return Derivation(_ok(ok), "polynomial reduction modulo W^2 - G2, r^2 + x^2 - 1", lines)

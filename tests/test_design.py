@@ -80,3 +80,15 @@ def test_slsqp_same_optimum():
     b = t.design(0.0, method="SLSQP")
     assert a.objective == pytest.approx(b.objective, rel=1e-5)
     assert np.allclose(a.kb, b.kb, atol=1e-4) and np.allclose(a.kd, b.kd, atol=1e-4)
+
+
+@pytest.mark.parametrize("kw, msg", [({"kbar": float("nan")}, "kbar must be a finite real"),
+                                     ({"kbar": "abc"}, "got the text 'abc'"),
+                                     ({"kbar": [0.4, 0.4, 0.4]}, r"shape \(M-1, N-1\)"),
+                                     ({"kbar": 1.5}, r"kbar .* must lie in \(0, 1\)"),
+                                     ({"maxiter": None}, "maxiter must be a positive integer")])
+def test_design_rejects_bad_options(kw, msg):
+    # NaN used to run until "left the feasible domain"; text and None gave raw numpy/TypeErrors
+    t = Tessellation.square(3, 3, math.pi / 3, 1, kb=0.4)
+    with pytest.raises(DesignError, match=msg):
+        t.design(0.0, **kw)

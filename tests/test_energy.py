@@ -386,3 +386,49 @@ def test_theta_gradient_and_eta_at_any_curvature(K, seed):
     v /= np.linalg.norm(v)
     fd = _d1(lambda e: m.theta(m.retract(Y, s["D"], e * v)), 1e-3)
     assert abs(fd - s["a"] @ v) < 1e-8 * max(1.0, abs(fd))
+
+
+def test_progress_bar_appears_only_after_one_second(rs_plane, monkeypatch):
+    """progress=True (default) makes a tqdm bar with delay=1 s (tqdm prints nothing for
+    shorter paths), fed with cos(omega) increments from -1 to 1, and closes it; a fake tqdm
+    module records the calls (tqdm itself may not be installed where the tests run)."""
+    import sys
+    import types
+
+    made = []
+
+    class FakeBar:
+        def __init__(self, **kw):
+            self.kw, self.n, self.closed = kw, 0.0, False
+            made.append(self)
+
+        def update(self, x):
+            self.n += x
+
+        def set_postfix_str(self, *a, **k):
+            pass
+
+        def close(self):
+            self.closed = True
+
+    monkeypatch.setitem(sys.modules, "tqdm", types.SimpleNamespace(tqdm=FakeBar))
+    en.energy_path(rs_plane, 4, configurations=False)
+    assert len(made) == 1 and made[0].kw["delay"] == 1.0 and made[0].closed
+    assert math.isclose(made[0].n, 2.0, abs_tol=1e-12)
+    calls = []
+    en.energy_path(rs_plane, 4, configurations=False, progress=calls.append)
+    assert len(made) == 1 and calls and math.isclose(calls[-1], 1.0, abs_tol=1e-12)
+    en.energy_path(rs_plane, 2, configurations=False, progress=False)
+    assert len(made) == 1
+
+
+def test_bad_input_messages(rs_sphere, capsys):
+    for bad in (float("nan"), 1.5):
+        with pytest.raises(ValueError, match=r"\[-1, 1\]"):
+            en.hessian_spectrum(rs_sphere, bad)
+    with pytest.raises(ValueError, match="progress"):
+        en.energy_path(rs_sphere, 2, progress="yes")
+    from numeric.energy_cli import main
+
+    assert main(["--M", "3", "--N", "3", "--design", "1.5", "--no-progress"]) == 2
+    assert "(-1, 1]" in capsys.readouterr().err

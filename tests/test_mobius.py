@@ -80,10 +80,17 @@ def test_planar_loop_is_identity():
     assert sp.simplify(mobius_loop([(1, 2), (3, 1), (2, 2), (5, 1)], 0, X) - X) == 0
 
 
-def test_PQ_values():
-    P, Q = mobius_PQ(sp.Rational(1, 3), sp.Rational(1, 6), 1)
-    assert sp.simplify(P - sp.cos(sp.Rational(1, 4)) ** 2) == 0
-    assert sp.simplify(Q - sp.cos(sp.Rational(1, 12)) ** 2) == 0
+def test_PQ_ratio_matches_3d_slit():
+    """Only P/Q is observable in the map: at x = 0, g^e_i(0) = (P - Q)/(P + Q), so
+    (1 + g)/(1 - g) = P/Q with g measured on the 3D-vector slit at cos(alpha) = 0."""
+    for (a, b), K in (((sp.Rational(1, 3), sp.Rational(1, 6)), 1),
+                      ((sp.Rational(7, 10), sp.Rational(2, 5)), 2)):
+        P, Q = mobius_PQ(a, b, K)
+        with mpmath.workdps(60):
+            g = reference_gbar(mpmath.mpf(a.p) / a.q, mpmath.mpf(b.p) / b.q,
+                               mpmath.mpf(a.p) / a.q, mpmath.mpf(b.p) / b.q, K, 0, dps=50)
+            assert abs((1 + g) / (1 - g) - _num(P / Q, 60)) < mpmath.mpf(10) ** -40
+    assert mobius_PQ(1, 2, 0) == (1, 1)        # K = 0: parallelogram, identity map
 
 
 def test_derivation_certificates():

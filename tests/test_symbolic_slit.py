@@ -59,8 +59,8 @@ def test_reduction_rejects_wrong_dbeta_sign():
 
 def test_reduce_uses_groebner_when_needed():
     x, y = sp.symbols("x y")
-    # x*y - 1 and y - 1 imply x - 1, but plain division by [x*y - 1, y**2 - y] in lex x > y
-    # may not see it; the Groebner fallback must decide
+    # x*y - 1 and y - 1 imply x - 1, but plain division by [x*y - 1, y - 1] in lex x > y
+    # leaves x - 1 (x is divisible by neither x*y nor y); the Groebner fallback must decide
     red = alg.reduce_to_zero(x - 1, [x * y - 1, y - 1], (x, y))
     assert red.is_zero
     assert not alg.reduce_to_zero(x - 2, [x * y - 1, y - 1], (x, y)).is_zero
@@ -181,5 +181,8 @@ def test_angle_rates_against_mpmath_diff(p):
 
 def test_angle_rates_ran_on_enough_points():
     """Guard against the interior filter above silently skipping every example."""
+    if not RAN or not RAN_PRINTED:         # run alone (-k, xdist): draw the examples now
+        test_angle_rates_against_mpmath_diff()
+        test_printed_formulas_on_reference_void()
     assert len(RAN) >= 3, RAN
     assert len(RAN_PRINTED) >= 5, RAN_PRINTED
