@@ -761,8 +761,13 @@ class SpringModel:
         return (Y - Y[self.x1]) @ Rm.T + self.Y0[self.x1]
 
     # -- mpmath polish -----------------------------------------------------------------
-    def polish(self, Y, lam, target, dps, iterations=12):
+    def polish(self, Y, lam, target, dps, iterations=12, cos_omega=None):
         """Refine a float64 solution to ``dps`` digits (iterative refinement).
+
+        ``cos_omega`` (float, mpf or exact number), when given, replaces the float
+        ``target``: the opening angle pi - acos(cos_omega) is then computed in mpmath, so the
+        polished state satisfies eta = cos_omega to ``dps`` digits (a float target would be
+        off by ~1e-16).
 
         The residual (chart gradient of the Lagrangian and the constraint) is evaluated in
         mpmath at ``dps + guard`` digits; the correction uses the float64 KKT factorisation
@@ -799,7 +804,10 @@ class SpringModel:
             for i, j in zip(self.I, self.J):
                 l0.append(ctx.sqrt(sum((rest[i][t] - rest[j][t]) ** 2 for t in range(3))))
             lamq = mp(float(lam))
-            tq = to_ctx(ctx, target)
+            if cos_omega is None:
+                tq = to_ctx(ctx, target)
+            else:
+                tq = ctx.pi - ctx.acos(to_ctx(ctx, cos_omega))
 
             def residual(Yq, lamq):
                 gE = [[mp(0)] * 3 for _ in range(self.V)]
@@ -874,10 +882,12 @@ class SpringModel:
                 lamq += mp(float(sol[-1]))
             Eq, g, r, D3, th = residual(Yq, lamq)
             gmax = max(abs(c) for c in g) if g else mp(0)
+            # |eta - cos(omega)| with eta = cos(pi - theta) on the manifold (as the float path)
             Yout = [[result(c, dps) for c in row] for row in Yq]
             return Yout, result(lamq, dps), dict(energy=result(Eq, dps),
                                                  stationarity=result(gmax, dps),
-                                                 residual=result(abs(r), dps))
+                                                 residual=result(abs(ctx.cos(th) - ctx.cos(tq)), dps),
+                                                 theta_residual=result(abs(r), dps))
 
     # -- constructors ------------------------------------------------------------------
     @classmethod
@@ -904,7 +914,7 @@ def _mpstr(x, dps):
 
 
 def _num(x):
-    return float(x) if not hasattr(x, "_mpf_") else float(x)
+    return float(x)
 
 
 @dataclass
@@ -973,6 +983,8 @@ class EnergyRecord:
     the Lagrangian: the optimiser's first-order measure), configuration (with to_json()),
     multiplier (Lagrange multiplier of the angle constraint theta = pi - omega, so that
     dE/domega = lambda along the path), iterations (Newton iterations of the last corrector).
+    For ``model="single-spring"`` (a closed form, no optimisation) constraint_residual and
+    stationarity are 0 by construction and configuration is None.
     """
 
     cos_omega: float
@@ -1020,7 +1032,13 @@ def _cos_list(cos_omegas):
         if cos_omegas < 1:
             raise ValueError(f"number of steps must be >= 1, got {cos_omegas}")
         return list(np.linspace(-1.0, 1.0, int(cos_omegas) + 1))
-    vals = [float(c) for c in cos_omegas]
+    if isinstance(cos_omegas, (str, bytes)):
+        raise ValueError("cos_omegas must be numbers (parse text with numeric.parse first)")
+    try:
+        vals = [float(c) for c in cos_omegas]
+    except (TypeError, ValueError):
+        raise ValueError(f"cos_omegas must be an int step count or a sequence of numbers in "
+                         f"[-1, 1], got {cos_omegas!r}") from None
     if not vals:
         raise ValueError("cos_omegas is empty")
     for c in vals:
@@ -1087,6 +1105,11 @@ def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, pr
     """
     check_dps(dps)
     cos_list = _cos_list(cos_omegas)
+    if polish is not None:
+        polish = set(polish)
+        if not all(isinstance(i, (int, np.integer)) and 0 <= i < len(cos_list) for i in polish):
+            raise ValueError(f"polish must list indices into cos_omegas (0 .. {len(cos_list) - 1}), "
+                             f"got {sorted(polish, key=str)}")
     if model == "single-spring":
         return _single_spring_path(tess, cos_list, dps)
     if model != "multispring":
@@ -1111,7 +1134,7 @@ def _multispring_path(m, cos_list, targets, dps, polish, update, configurations,
         stat = info["stationarity"]
         Ymp = None
         if dps is not None and (polish is None or idx in polish):
-            Ymp, lam, pinfo = m.polish(Y, lam, tgt, dps)
+            Ymp, lam, pinfo = m.polish(Y, lam, tgt, dps, cos_omega=c)
             E, stat = pinfo["energy"], pinfo["stationarity"]
             res = pinfo["residual"]
         conf = EnergyConfiguration(m, Y.copy(), c, E, res, Ymp=Ymp, dps=dps) \

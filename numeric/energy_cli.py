@@ -92,9 +92,19 @@ def compute_curves(M, N, side, Ks, kb, kd, steps, model="multispring", dps=None,
         if bar is not None:
             bar.close()
         curves.append(dict(K=float(K), kb=kb, kd=kd if kd is not None else kb,
-                           cos_omega_star=cs, model=model, seconds=elapsed, records=recs,
+                           cos_omega_star=cs, model=model, dps=dps, seconds=elapsed, records=recs,
                            M=M, N=N, side=float(side)))
     return curves
+
+
+def _text(x, dps):
+    """All digits of a record number: repr of a float, ``dps`` digits of an mpmath value
+    (str() would round it to the global mpmath precision)."""
+    if hasattr(x, "_mpf_"):
+        import mpmath
+
+        return mpmath.nstr(x, dps or 15)
+    return repr(float(x))
 
 
 def _write_csv(path, curves):
@@ -105,9 +115,9 @@ def _write_csv(path, curves):
         for c in curves:
             for r in c["records"]:
                 w.writerow([c["K"], "" if c["cos_omega_star"] is None else c["cos_omega_star"],
-                            repr(float(r.cos_omega)), str(r.energy),
-                            str(r.constraint_residual), str(r.stationarity),
-                            str(r.multiplier)])
+                            repr(float(r.cos_omega))]
+                           + [_text(v, c.get("dps")) for v in (r.energy, r.constraint_residual,
+                                                              r.stationarity, r.multiplier)])
 
 
 def _write_json(path, curves):

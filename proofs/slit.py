@@ -75,5 +75,5 @@ _step("slit.kgbar", "eq:kgbar",
 _step("slit.ddgi", "eq:supp-sp-ddgi", "g_i''(y) = gbar''(-y)", S.ddgi)
 _step("slit.planar", None,
       "K = 0: the plane forms of gbar, gbar', gbar'' used by sqk_symbolic.loop (plane cosine rules) "
-      "are consistent and gbar'' = d gbar'/dx, gbar' = d gbar/dx",
+      "are the K -> 0 limit of the above, consistent, and gbar' = d gbar/dx, gbar'' = d gbar'/dx",
       S.planar_check)

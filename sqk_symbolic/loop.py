@@ -21,6 +21,11 @@ a + b = c + d (exactly for exact input, to 1e-12 relative for inexact floats); f
 -1 <= x <= 1 and the void exists (cos(e sqrt K) >= cos((b + c) sqrt K), i.e. gamma <= pi).
 Symbolic arguments are assumed to satisfy these.
 
+When every scaled length is below 1e-6 (K l^2 -> 0) the numeric results are returned
+unevaluated (:class:`GbarValue`, :class:`GbarDerivative`; exact, ``doit()`` expands them)
+because SymPy's ``evalf`` of the explicit radicals loses all digits to cancellation there at
+low requested precision; their ``evalf(n)`` is adaptive and correct.
+
 At the compact state x = 1 (alpha = 0, beta = pi) the closed forms are 0/0; there the
 functions use the factorised form G2 = sin A sin D (1 - x)(cos(e sqrt K) - cos(B + C))
 (valid because a + b = c + d), which makes gbar analytic at x = 1, and differentiate it
@@ -44,17 +49,26 @@ from numeric.precision import result, to_ctx, working
 
 from . import slit as _slit
 
-__all__ = ["gbar", "gbar_prime", "gbar_second", "loop_function", "GbarValue"]
+__all__ = ["gbar", "gbar_prime", "gbar_second", "loop_function", "GbarValue", "GbarDerivative"]
 
 _TOL = sp.Float("1e-40", 50)
 _FLOAT_TOL = 1e-12
 _MARGIN = mpmath.mpf("1e-40")
+_SMALL = 1e-6
 _S = _slit.SYMBOLS
+
+
+def _finite(expr, what):
+    """sympify, rejecting nan and infinities with a ValueError (never a NaN comparison)."""
+    expr = sp.sympify(expr)
+    if expr.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
+        raise ValueError(f"{what} must be a finite real number, got {expr}")
+    return expr
 
 
 def _sign(expr, what):
     """Sign of a real number expression (+1, -1, 0 if |value| < 1e-40), None if symbolic."""
-    expr = sp.sympify(expr)
+    expr = _finite(expr, what)
     if not expr.is_number:
         return None
     v = sp.N(expr, 60)
@@ -83,7 +97,7 @@ class _Params:
     """Validated parameters of one slit and their trigonometric values."""
 
     def __init__(self, a, b, c, d, K):
-        s = _sign(K, "K")
+        s = _exact_sign(K, "K")          # exact for Rational/Float: K = 10**-50 is a sphere
         if s is not None and s < 0:
             raise ValueError(f"K must be >= 0 (sphere K > 0, plane K = 0), got K = {K}")
         self.planar = K.is_number and K == 0
@@ -92,7 +106,7 @@ class _Params:
                              "pass K = 0 exactly for the plane")
         rk = sp.sqrt(K)
         for name, v in zip("abcd", (a, b, c, d)):
-            if _sign(v, name) not in (None, 1):
+            if _exact_sign(v, name) not in (None, 1):
                 raise ValueError(f"side length {name} must be > 0, got {v}")
             if not self.planar and _sign(sp.pi - v * rk, name) not in (None, 1):
                 raise ValueError(f"side length {name} must be < pi/sqrt(K), got {name} = {v}, K = {K}")
@@ -109,6 +123,11 @@ class _Params:
         self.scaled = (a, b, c, d) if self.planar else (A, B, C, D)
         self.trig = {_S["cA"]: sp.cos(A), _S["sA"]: sp.sin(A), _S["cB"]: sp.cos(B), _S["sB"]: sp.sin(B),
                      _S["cC"]: sp.cos(C), _S["sC"]: sp.sin(C), _S["cD"]: sp.cos(D), _S["sD"]: sp.sin(D)}
+        # all scaled lengths tiny (K l^2 -> 0): SymPy's evalf of the explicit radical forms
+        # loses every digit to cancellation at low requested precision (A ~ 1e-14 already
+        # wrong at evalf(5)), so such values are returned unevaluated with adaptive evalf
+        self.small = bool(self.numeric and not self.planar
+                          and max(abs(sp.N(v, 20)) for v in (A, B, C, D)) < _SMALL)
         self.a_eq_d = _sign(a - d, "a - d") == 0 if (a - d).is_number else False
         self.a_d_eq_b_c = (_sign(a + d - b - c, "a + d - b - c") == 0) if (a + d - b - c).is_number else False
 
@@ -133,11 +152,12 @@ def _gamma_margin(P, x, dps=50):
         return result(val, dps)
 
 
-def _exact_sign(v):
+def _exact_sign(v, what="x"):
     """Sign of a Rational/Float exactly, else via :func:`_sign`."""
+    v = _finite(v, what)
     if v.is_Rational or v.is_Float:
         return int(bool(v > 0)) - int(bool(v < 0))
-    return _sign(v, "x")
+    return _sign(v, what)
 
 
 def _check_x(P, x):
@@ -350,9 +370,50 @@ def _closed_form(name, order, a, b, c, d, K, x):
         return end
     if order:
         _check_gamma(P, x)
-    elif _large(x):
+        if P.small and x.is_number:
+            return GbarDerivative(order, *P.lengths, P.K, x)
+    elif _large(x) or (P.small and x.is_number):
         return GbarValue(*P.lengths, P.K, x)
     return _template(name, P, x)
+
+
+class GbarDerivative(sp.Function):
+    """gbar' (order 1) or gbar'' (order 2) at numeric arguments, kept unevaluated.
+
+    Returned by :func:`gbar_prime`, :func:`gbar_second` when every scaled length is below
+    1e-6 (K l^2 -> 0), where SymPy's ``evalf`` of the explicit form cancels catastrophically
+    at low requested precision.  ``evalf(n)`` evaluates the explicit form at increasing
+    working precision until two evaluations agree; ``doit()`` returns the explicit form.
+    """
+
+    nargs = 7
+
+    @classmethod
+    def eval(cls, *args):
+        return None
+
+    def _explicit(self):
+        order, a, b, c, d, K, x = self.args
+        return _template(("gbar_prime", "gbar_second")[int(order) - 1], _params(a, b, c, d, K), x)
+
+    def doit(self, **hints):
+        return self._explicit()
+
+    def _eval_evalf(self, prec):
+        expr = self._explicit()
+        dps = mpmath.libmp.prec_to_dps(prec)
+        prev = None
+        ten = sp.Float(10, 30)
+        for guard in (20, 60, 150, 400, 1000):
+            re, im = sp.N(expr, dps + guard).as_real_imag()
+            if abs(im) > ten ** (-(dps + 5)) * abs(re):
+                prev = None               # a complex value: cancellation under a square root
+                continue
+            if prev is not None and abs(re - prev) <= ten ** (-(dps + 2)) * abs(re) + ten ** (-(dps + guard // 2)):
+                return sp.Float(re, dps)
+            prev = re
+        raise ValueError(f"gbar' / gbar'': could not reach {dps} digits at these tiny scaled lengths "
+                         "(K l^2 -> 0); the plane forms (K = 0) are their limit")
 
 
 def gbar_prime(a, b, c, d, K, x):
@@ -395,6 +456,10 @@ def loop_function(slits, K, x):
         raise ValueError("loop_function needs at least one slit (four for a 3x3 tessellation)")
     y = sp.sympify(x)
     for k, sl in enumerate(reversed(slits)):
+        try:
+            sl = tuple(sl)
+        except TypeError:
+            raise ValueError(f"each slit is a tuple (a, b, c, d), got {sl!r}") from None
         if len(sl) != 4:
             raise ValueError(f"each slit is a tuple (a, b, c, d), got {sl!r}")
         try:

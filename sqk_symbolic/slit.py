@@ -25,13 +25,14 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .algebra import reduce_to_zero, short, trig_to_algebraic
+from .algebra import reduce_to_zero, short
 
 __all__ = [
     "Derivation", "PRINTED", "SYMBOLS", "closed_forms", "ddg_bracket",
     "cosine_rule_lemma", "cos1", "cos2", "dgamma", "ddelta", "area", "A_form", "B_form",
     "anglesum", "dbeta0", "dbeta", "id2", "gbar_form", "compact_state", "gbar_prime_form",
-    "gi", "dgi", "ddg", "kgbar", "ddgi", "planar_forms", "planar_check",
+    "gi", "dgi", "ddg", "kgbar", "ddgi", "planar_forms", "eps_limit", "planar_limit",
+    "planar_check",
 ]
 
 # ---------------------------------------------------------------- symbols
@@ -191,6 +192,71 @@ def planar_forms():
                 **_angle_forms((pa, pb, pc, pd), cos_b, sin_b, cos_g, sin_g, cos_d, sin_d))
 
 
+def _leading(expr, eps, order):
+    """(k, c): the lowest power eps**k of the series of ``expr`` to O(eps**order) and its
+    coefficient."""
+    ser = sp.Poly(sp.expand(sp.series(expr, eps, 0, order).removeO()), eps)
+    k = min(m[0] for m in ser.monoms())
+    return k, sp.factor(ser.coeff_monomial(eps**k))
+
+
+_EPS, _W_SCALED = sp.symbols("epsilon w", positive=True)
+
+
+def _eps_sub():
+    """A = a eps, ...: c_X -> cos(X eps), s_X -> sin(X eps) with the plane lengths a..d."""
+    sub = {}
+    for L, cL, sL in ((pa, cA, sA), (pb, cB, sB), (pc, cC, sC), (pd, cD, sD)):
+        sub.update({cL: sp.cos(L * _EPS), sL: sp.sin(L * _EPS)})
+    return sub
+
+
+def eps_limit(name):
+    """(k_num, k_den, limit) of the spherical template ``name`` as eps = sqrt K -> 0, with
+    W = eps^2 w and w -> W_plane/2 (limit is None when the two orders differ)."""
+    eps, w, sub = _EPS, _W_SCALED, _eps_sub()
+    num, den = sp.fraction(sp.together(closed_forms()[name]))
+    kn, lead_n = _leading(num.xreplace(sub).xreplace({W: eps**2 * w}), eps, 8)
+    kd, lead_d = _leading(den.xreplace(sub).xreplace({W: eps**2 * w}), eps, 8)
+    return kn, kd, ((lead_n / lead_d).subs(w, W / 2) if kn == kd else None)
+
+
+@lru_cache(maxsize=None)
+def planar_limit():
+    """The plane templates are the K -> 0 limit of the spherical ones (exact series)."""
+    f, g = closed_forms(), planar_forms()
+    kG, cG = _leading(f["G2"].xreplace(_eps_sub()), _EPS, 6)
+    g2_ok = kG == 4 and sp.expand(cG - g["G2"] / 4) == 0
+    rows, ok = [], g2_ok
+    for name in ("cos_gamma", "sin_gamma", "cos_beta", "sin_beta", "cos_delta", "sin_delta"):
+        kn, kd, lim = eps_limit(name)
+        diff = sp.cancel(lim - g[name]) if lim is not None else None
+        ok = ok and diff == 0
+        rows.append(f"{name}: numerator ~ eps^{kn}, denominator ~ eps^{kd}, limit - plane form = {diff}")
+    # gbar', kbar_g * bracket are the same rational function (_angle_forms) of the sides and
+    # angles; homogeneity in the sides lets s_X = sin(X eps) be replaced by s_X/eps -> X
+    lam = sp.Symbol("lambda", positive=True)
+    sides = (sA, sB, sC, sD)
+    h = _angle_forms(tuple(lam * v for v in sides), cb, sb, cg, sg, cd, sd)
+    h0 = _angle_forms(sides, cb, sb, cg, sg, cd, sd)
+    homog = [sp.cancel(h[k] - h0[k]) for k in ("gbar_prime", "gbar_second")]
+    ok = ok and all(v == 0 for v in homog)
+    lines = (
+        "K -> 0 limit: put A = a eps, ..., D = d eps (eps = sqrt K), c_X = cos(X eps), s_X = sin(X eps).",
+        f"G2 = eps^{kG} [plane G2]/4 + O(eps^{kG + 2}): " + ("exact series, " if g2_ok else "FAILS, ")
+        + "so W = eps^2 w with w = sqrt(G2/eps^4) -> W_plane/2 (W, W_plane >= 0).",
+        "Each angle template with W = eps^2 w (w bounded; numerator and denominator series in eps,",
+        "leading coefficients, then w -> W_plane/2):",
+        *("  " + row for row in rows),
+        "gbar' and gbar'' are one rational function of (s_A, s_B, s_C, s_D) and the angles in both",
+        f"geometries (slit._angle_forms), homogeneous of degree 0 in the s_X: scaling them by lambda "
+        f"changes gbar', gbar'' by {homog};",
+        "so s_X may be replaced by s_X/eps -> X, and the plane forms are the limits (denominators",
+        "r, sin(beta), sin(gamma), sin(delta) > 0 inside the feasible range).",
+    )
+    return ok, lines
+
+
 @lru_cache(maxsize=None)
 def planar_check():
     """The K = 0 templates used by the library: consistency and derivatives, exactly."""
@@ -207,6 +273,7 @@ def planar_check():
     d1 = reduce_to_zero(dx(f["gbar"]) - f["gbar_prime"], rels, gens)
     d2 = reduce_to_zero(dx(f["gbar_prime"]) - f["gbar_second"], rels, gens)
     lab = "W^2 - G2(x), r^2 + x^2 - 1"
+    lim_ok, lim_lines = planar_limit()
     lines = (
         "K = 0 (plane): e^2 = a^2 + d^2 - 2 a d x, cos(beta1) = (a^2 + e^2 - d^2)/(2 a e), "
         "sin(beta1) = d r/e,",
@@ -217,11 +284,10 @@ def planar_check():
         "|F1F2|^2 from X1 and from X2 (plane eq:supp-sp-cos-2): " + focal.describe(lab),
         "d gbar/dx - [K -> 0 form of eq:supp-sp-dg]: " + d1.describe(lab),
         "d gbar'/dx - [K -> 0 form of kbar_g * bracket, eq:supp-sp-ddg]: " + d2.describe(lab),
-        "Not part of this step: that these forms are the K -> 0 limit of the spherical ones (only",
-        "tested numerically, K = 0 against K = 1e-30, in tests/test_symbolic_loop.py).",
-    )
-    ok = all(z.is_zero for z in (unit_b, unit_d, focal, d1, d2))
-    return Derivation(_ok(ok), "polynomial reduction modulo W^2 - G2, r^2 + x^2 - 1", lines)
+    ) + lim_lines
+    ok = lim_ok and all(z.is_zero for z in (unit_b, unit_d, focal, d1, d2))
+    return Derivation(_ok(ok), "polynomial reduction modulo W^2 - G2, r^2 + x^2 - 1; exact eps-series "
+                      "for the K -> 0 limit", lines)
 
 
 def _x_rels():

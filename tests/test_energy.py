@@ -175,7 +175,11 @@ def test_theta_is_pi_minus_omega_with_the_sm_eta(rs_sphere, rs_plane):
 
 def test_energy_recomputed_from_exported_corners(path5):
     for rec in path5[::5]:
-        doc = json.loads(rec.configuration.to_json())
+        text = rec.configuration.to_json()
+        # the deploy schema (numeric.export, shared with Configuration.to_json) plus extensions
+        from numeric.export import validate_json
+
+        doc = validate_json(text, extensions=True)
         assert doc["spring_length"] == "chord"
         assert {"K", "M", "N", "side", "cos_omega", "panels", "residual", "energy"} <= set(doc)
         # independent loop: six chord springs per panel, k = 1/l0
@@ -254,6 +258,16 @@ def test_mpmath_polish(rs_sphere):
     assert isinstance(doc["panels"][0]["corners_mp"][0][0], str)
     with mpmath.workdps(40):
         assert abs(mpmath.mpf(doc["energy_mp"]) / r.energy - 1) < mpmath.mpf(10) ** -29
+        # the SM's eta (cross products on the sphere) at the polished corners
+        m = rs_sphere
+        v1, v2, v3 = (mpmath.matrix(r.configuration.Ymp[v]) for v in (m.f2, m.x1, m.f1))
+
+        def cross(u, v):
+            return mpmath.matrix([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                                  u[0] * v[1] - u[1] * v[0]])
+        a, b = cross(v1, v2), cross(v3, v2)
+        eta = sum(a[i] * b[i] for i in range(3)) / (mpmath.norm(a) * mpmath.norm(b))
+        assert abs(eta - mpmath.mpf(1) / 4) < mpmath.mpf(10) ** -27
 
 
 def test_single_spring_model_vs_small_k_series():

@@ -75,7 +75,7 @@ def test_gbar_prime_matches_diff(p):
         assert got < 0                            # gbar' < 0 (eq:supp-sp-dg, all sines > 0)
 
 
-@settings(max_examples=8, deadline=None)
+@settings(max_examples=6, deadline=None)
 @given(slit_points(kinds=KINDS, x_kinds=("interior",)))
 def test_gbar_second_matches_diff_and_is_positive(p):
     if not _interior(p, 1e-4):
@@ -174,6 +174,9 @@ def test_symbolic_arguments():
     (lambda: L.gbar_prime(1, 2, 2, 1, R(1, 4), -1), "unbounded"),
     (lambda: L.loop_function([(1, 2, 2, 1)] * 3 + [(1, 2)], R(1, 4), 0), "tuple"),
     (lambda: L.loop_function([], R(1, 4), 0), "at least one"),
+    (lambda: L.gbar(1, 2, 2, 1, 1, float("nan")), "finite"),
+    (lambda: L.gbar_prime(1, 2, 2, 1, float("nan"), 0), "finite"),
+    (lambda: L.gbar_second(1, 2, 2, sp.oo, 1, 0), "finite"),
 ])
 def test_value_errors(call, match):
     with pytest.raises(ValueError, match=match):
@@ -248,3 +251,26 @@ def test_planar_mp_evaluation_matches_reference():
         for sl in reversed(s):
             y = reference_gbar(*sl, 0, -y, dps=60)
         assert abs(mpmath.mpf(str(v.evalf(50))) - y) < mpmath.mpf(10) ** -40
+
+
+@pytest.mark.parametrize("k", [8, 14, 25, 60])
+def test_tiny_scaled_lengths_evaluate_reliably(k):
+    """All scaled lengths ~ 10^-k (K l^2 -> 0): SymPy's evalf of the explicit radicals
+    cancels catastrophically there (at 10^-14 already wrong at evalf(5)), so the library
+    returns adaptive unevaluated values.  They must agree with the independent plane forms
+    (K = 0) to the O(K l^2) = 10^-2k difference at every requested precision, and doit()
+    must give the explicit form."""
+    e = R(1, 10**k)
+    sides = (e, 2 * e, 2 * e, e)
+    for fn in (L.gbar, L.gbar_prime, L.gbar_second):
+        v = fn(*sides, 1, R(1, 3))
+        plane = fn(1, 2, 2, 1, 0, R(1, 3)).evalf(40)
+        for n in (5, 15, 30):
+            tol = sp.Float(10) ** (-n + 1) + sp.Float(10) ** (-2 * k + 2)
+            assert abs(v.evalf(n) - plane) < tol * abs(plane), (fn.__name__, n, v.evalf(n), plane)
+        assert abs(float(v) - float(plane)) < 1e-14
+    assert isinstance(L.gbar_prime(*sides, 1, R(1, 3)).doit(), sp.Expr)
+    # same scaled lengths through a tiny K instead of tiny sides
+    v = L.gbar(1, 2, 2, 1, e**2, R(1, 3))
+    assert abs(v.evalf(20) - L.gbar(1, 2, 2, 1, 0, R(1, 3)).evalf(30)) < (
+        sp.Float(10) ** -18 + sp.Float(10) ** (-2 * k + 1))

@@ -186,3 +186,13 @@ def test_angle_rates_ran_on_enough_points():
         test_printed_formulas_on_reference_void()
     assert len(RAN) >= 3, RAN
     assert len(RAN_PRINTED) >= 5, RAN_PRINTED
+
+
+def test_planar_limit_discriminates():
+    """Negative control for slit.planar_limit: the K -> 0 limit of the spherical cos(beta) is
+    the plane cos(beta), not the plane cos(delta) (the series comparison is not vacuous)."""
+    kn, kd, lim = S.eps_limit("cos_beta")
+    assert kn == kd == 4
+    g = S.planar_forms()
+    assert sp.cancel(lim - g["cos_beta"]) == 0
+    assert sp.cancel(lim - g["cos_delta"]) != 0
