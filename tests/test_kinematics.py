@@ -108,7 +108,14 @@ def test_compatible_states_dps():
     assert max(cfg.residuals) < mpmath.mpf("1e-25")
     t4 = Tessellation.square(4, 3, 1, 1, kb=sympy.Rational(2, 5), kd=sympy.Rational(33, 100),
                              dps=30)
-    assert [float(x) for x in t4.compatible_states(dps=30)] == [-1.0]
+    states = t4.compatible_states(dps=30)
+    # The 3x3 part around P[2,2] has a second root, but the 4x3 pattern's other hinges do not
+    # close there (its states are a subset of each 3x3 part's, main text after Theorem 1):
+    # check that directly on the deployed panels instead of trusting the search.
+    part = t4.loop(dps=30).compatible_states(dps=30)
+    assert len(part) == 2 and [float(x) for x in states] == [-1.0]
+    assert max(t4.deploy(part[1], dps=30).residuals) > mpmath.mpf("1e-6")
+    assert max(t4.deploy(-1, dps=30).residuals) < mpmath.mpf("1e-25")
 
 
 @pytest.mark.parametrize("M,N", [(2, 2), (2, 5), (6, 2), (2, 3)])
