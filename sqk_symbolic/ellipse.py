@@ -40,6 +40,7 @@ from types import SimpleNamespace
 
 import sympy as sp
 
+from sqk_symbolic.slit import ddg_bracket, ddg_bracket_cleared
 from numeric.precision import result, working
 
 __all__ = [
@@ -223,9 +224,8 @@ def bracket():
     bracket = -(Pa Qg/Pg + Pg Qa/Pa + Pb Qd/Pd + Pd Qb/Pb).
     """
     tp = reduced_products()
-    Pa, Pb, Pg, Pd = (tp[f"P_{n}"] for n in ("alpha", "beta", "gamma", "delta"))
-    Qa, Qb, Qg, Qd = (tp[f"Q_{n}"] for n in ("alpha", "beta", "gamma", "delta"))
-    return -(Pa * Qg / Pg + Pg * Qa / Pa + Pb * Qd / Pd + Pd * Qb / Pb)
+    Pa, Pb, Pg, Pd, Qa, Qb, Qg, Qd = pq_of(tp)
+    return ddg_bracket(Pa, Pb, Pg, Pd, Qa, Qb, Qg, Qd)
 
 
 @lru_cache(maxsize=None)
@@ -297,16 +297,21 @@ def check_id2():
     }
 
 
+def pq_of(tp):
+    """(P_alpha, P_beta, P_gamma, P_delta, Q_alpha, ..., Q_delta) of a triple-product dict."""
+    names = ("alpha", "beta", "gamma", "delta")
+    return tuple(tp[f"P_{n}"] for n in names) + tuple(tp[f"Q_{n}"] for n in names)
+
+
 @lru_cache(maxsize=None)
 def check_ddgp():
     """bracket * (s1 s2) * D - (sf^2 - sl^2) * N, over the common denominator of the P's."""
     tp = reduced_products()
-    Pa, Pb, Pg, Pd = (tp[f"P_{n}"] for n in ("alpha", "beta", "gamma", "delta"))
-    Qa, Qb, Qg, Qd = (tp[f"Q_{n}"] for n in ("alpha", "beta", "gamma", "delta"))
+    Pa, Pb, Pg, Pd, Qa, Qb, Qg, Qd = pq_of(tp)
     pre, N, D = tf_parts()
     # bracket * Pa Pb Pg Pd = -Sigma (a polynomial); the claim bracket = pre N / D becomes
     # -Sigma * s1 s2 D = (sf^2 - sl^2) N Pa Pb Pg Pd.
-    Sigma = (Pa**2 * Qg + Pg**2 * Qa) * Pb * Pd + (Pb**2 * Qd + Pd**2 * Qb) * Pa * Pg
+    Sigma, _ = ddg_bracket_cleared(Pa, Pb, Pg, Pd, Qa, Qb, Qg, Qd)
     expr = -Sigma * S.s1 * S.s2 * D - (S.sf**2 - S.sl**2) * N * Pa * Pb * Pg * Pd
     return reduce_expr(expr)
 

@@ -20,6 +20,7 @@ from types import SimpleNamespace
 
 import sympy as sp
 
+from sqk_symbolic.slit import ddg_bracket, ddg_bracket_cleared
 from numeric.precision import working
 
 from . import ellipse as E
@@ -213,20 +214,18 @@ def limit_triple_products():
 def planar_bracket():
     """The planar bracket -(ad sin(alpha) cot(gamma) + ...) from the planar P, Q."""
     tp = planar_triple_products()
-    Pa, Pb, Pg, Pd = (tp[f"P_{n}"] for n in ("alpha", "beta", "gamma", "delta"))
-    Qa, Qb, Qg, Qd = (tp[f"Q_{n}"] for n in ("alpha", "beta", "gamma", "delta"))
-    return -(Pa * Qg / Pg + Pg * Qa / Pa + Pb * Qd / Pd + Pd * Qb / Pb)
+    Pa, Pb, Pg, Pd, Qa, Qb, Qg, Qd = E.pq_of(tp)
+    return ddg_bracket(Pa, Pb, Pg, Pd, Qa, Qb, Qg, Qd)
 
 
 @lru_cache(maxsize=None)
 def check_planar_ddgp():
     """planar bracket * s1 s2 * D~ - (f^2 - l^2) N~ over the common denominator (exact)."""
     tp = planar_triple_products()
-    Pa, Pb, Pg, Pd = (tp[f"P_{n}"] for n in ("alpha", "beta", "gamma", "delta"))
-    Qa, Qb, Qg, Qd = (tp[f"Q_{n}"] for n in ("alpha", "beta", "gamma", "delta"))
+    Pa, Pb, Pg, Pd, Qa, Qb, Qg, Qd = E.pq_of(tp)
     t1, t2, t3, t4 = planar_tf_printed()
     N, D = t1 + t2 * P.l**2, t3 + t4 * P.l**2
-    Sigma = (Pa**2 * Qg + Pg**2 * Qa) * Pb * Pd + (Pb**2 * Qd + Pd**2 * Qb) * Pa * Pg
+    Sigma, _ = ddg_bracket_cleared(Pa, Pb, Pg, Pd, Qa, Qb, Qg, Qd)
     return preduce(-Sigma * P.s1 * P.s2 * D - (P.f**2 - P.l**2) * N * Pa * Pb * Pg * Pd)
 
 

@@ -124,6 +124,18 @@ def ddg_bracket(S_alpha, S_beta, S_gamma, S_delta, C_alpha, C_beta, C_gamma, C_d
             - S_beta * C_delta / S_delta - S_delta * C_beta / S_beta)
 
 
+def ddg_bracket_cleared(S_alpha, S_beta, S_gamma, S_delta, C_alpha, C_beta, C_gamma, C_delta):
+    """:func:`ddg_bracket` over the common denominator: ``(Sigma, S_alpha S_beta S_gamma S_delta)``
+    with ``bracket = -Sigma / (S_alpha S_beta S_gamma S_delta)``.
+
+    The polynomial form lets exact reductions (eq:supp-sp-ddgp, eq:supp-pl-ddgp) avoid
+    rational functions.  ``tests/test_symbolic_slit.py`` checks it against :func:`ddg_bracket`.
+    """
+    Sa, Sb, Sg, Sd = S_alpha, S_beta, S_gamma, S_delta
+    sigma = (Sa**2 * C_gamma + Sg**2 * C_alpha) * Sb * Sd + (Sb**2 * C_delta + Sd**2 * C_beta) * Sa * Sg
+    return sigma, Sa * Sb * Sg * Sd
+
+
 # ---------------------------------------------------------------- closed forms in x
 @lru_cache(maxsize=None)
 def closed_forms():

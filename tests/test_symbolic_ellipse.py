@@ -31,6 +31,15 @@ def _fd_second(sides, K, x0, lo, hi):
         return mpmath.diff(g, x0, 2, h=h)
 
 
+def focal_ratio(draw, corner):
+    """f/l for a hypothesis draw: thin slits (f -> l), nearly coincident foci (f -> 0), generic."""
+    if corner == "thin":
+        return 1 - 10 ** -draw(st.floats(2, 9))
+    if corner == "foci":
+        return 10 ** -draw(st.floats(2, 6))
+    return draw(st.floats(0.05, 0.95))
+
+
 @st.composite
 def ellipses(draw):
     """(F, L, th1, th2, K) of a convex void, reaching: thin slits (f -> l), nearly coincident foci
@@ -42,12 +51,7 @@ def ellipses(draw):
         L = math.pi / 2 * (1 - 10 ** -draw(st.floats(2, 8)))
     else:
         L = draw(st.floats(0.05, 1.4))
-    if corner == "thin":
-        r = 1 - 10 ** -draw(st.floats(2, 9))
-    elif corner == "foci":
-        r = 10 ** -draw(st.floats(2, 6))
-    else:
-        r = draw(st.floats(0.05, 0.95))
+    r = focal_ratio(draw, corner)
     F = r * L
     th1 = draw(st.floats(0.05, math.pi - 0.05))
     # convexity band around th2 = th1 - pi: |sin(th1 - th2)| < tan F cot L (k2 s1 - k1 s2)

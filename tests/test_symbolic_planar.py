@@ -18,6 +18,7 @@ from sqk_symbolic import ellipse as E
 from sqk_symbolic import planar as Pl
 from tests.strategies import SHAPE_KINDS, slit_points, x_range
 from tests.test_symbolic_ellipse import _fd_second as _fd_second_spherical
+from tests.test_symbolic_ellipse import focal_ratio
 
 
 def _x_range0(sides):
@@ -38,12 +39,7 @@ def planar_ellipses(draw):
     parallelograms (th1 - th2 -> pi), generic."""
     corner = draw(st.sampled_from(["generic", "thin", "foci", "near_parallelogram"]))
     l = draw(st.floats(0.1, 10.0))
-    if corner == "thin":
-        r = 1 - 10 ** -draw(st.floats(2, 9))
-    elif corner == "foci":
-        r = 10 ** -draw(st.floats(2, 6))
-    else:
-        r = draw(st.floats(0.05, 0.95))
+    r = focal_ratio(draw, corner)
     f = r * l
     th1 = draw(st.floats(0.05, math.pi - 0.05))
     bound = r * 2 * math.sin(th1)            # convex iff f (s1 - s2) > l |sin(th1 - th2)|

@@ -196,3 +196,18 @@ def test_planar_limit_discriminates():
     g = S.planar_forms()
     assert sp.cancel(lim - g["cos_beta"]) == 0
     assert sp.cancel(lim - g["cos_delta"]) != 0
+
+
+def test_cleared_bracket_is_the_bracket():
+    # the polynomial form used by the t^f reductions (eq:supp-sp-ddgp, eq:supp-pl-ddgp) is the
+    # bracket of eq:supp-sp-ddg times -S_alpha S_beta S_gamma S_delta, identically
+    import sympy as sp
+
+    from sqk_symbolic.slit import ddg_bracket, ddg_bracket_cleared
+
+    Ss = sp.symbols("Sa Sb Sg Sd", positive=True)
+    Cs = sp.symbols("Ca Cb Cg Cd", real=True)
+    sigma, den = ddg_bracket_cleared(*Ss, *Cs)
+    assert sp.cancel(ddg_bracket(*Ss, *Cs) + sigma / den) == 0
+    wrong = sigma + Ss[0] ** 2 * Cs[2] * Ss[1] * Ss[3]  # a dropped term must be detected
+    assert sp.cancel(ddg_bracket(*Ss, *Cs) + wrong / den) != 0
