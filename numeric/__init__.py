@@ -2,26 +2,26 @@
 and the numeric solvers built on them (patterns, compatibility, energies).
 
 Every public function takes ``dps``: ``None`` for float64, an integer for mpmath digits
-(see :mod:`numeric.precision`).  Public names are imported from their modules on first use,
+(see :mod:`numeric.input.precision`).  Public names are imported from their modules on first use,
 so ``import numeric`` is cheap.
 
-Slit(a, b, c, d, K=1)          one slit (SM Sec. II)                 numeric.slit
-Loop(slits)                    loop function of a 3x3 tessellation    numeric.loop
-single_spring_energy(...)      E_S of the single-spring model        numeric.spring
-Tessellation                   M x N patterns, deployment, design     numeric.pattern
+Slit(a, b, c, d, K=1)          one slit (SM Sec. II)                 numeric.slits.slit
+Loop(slits)                    loop function of a 3x3 tessellation    numeric.slits.loop
+single_spring_energy(...)      E_S of the single-spring model        numeric.slits.spring
+Tessellation                   M x N patterns, deployment, design     numeric.patterns.pattern
 """
 import importlib
 
 _EXPORTS = {
-    "Slit": "numeric.slit",
-    "Loop": "numeric.loop",
-    "mobius_loop": "numeric.mobius",
-    "single_spring_energy": "numeric.spring",
-    "Tessellation": "numeric.pattern",
-    "Configuration": "numeric.kinematics",
-    "parse_number": "numeric.parse",
-    "slit_points": "numeric.reference",
-    "reference_angles": "numeric.reference",
+    "Slit": "numeric.slits.slit",
+    "Loop": "numeric.slits.loop",
+    "mobius_loop": "numeric.slits.mobius",
+    "single_spring_energy": "numeric.slits.spring",
+    "Tessellation": "numeric.patterns.pattern",
+    "Configuration": "numeric.patterns.kinematics",
+    "parse_number": "numeric.input.parse",
+    "slit_points": "numeric.slits.reference",
+    "reference_angles": "numeric.slits.reference",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -395,9 +395,9 @@ def _cite(name):
 
 @lru_cache(maxsize=None)
 def _numeric_ddg_evidence():
-    """gbar'' by 50-digit finite differences of numeric.reference vs kbar_g * bracket (eq:supp-sp-ddg)."""
+    """gbar'' by 50-digit finite differences of numeric.slits.reference vs kbar_g * bracket (eq:supp-sp-ddg)."""
     import mpmath
-    from numeric.reference import reference_angles, reference_gbar
+    from numeric.slits.reference import reference_angles, reference_gbar
     cases = [((0.7, 0.9, 0.5, 1.1), 1, -0.2), ((0.3, 0.5, 0.6, 0.2), 1, 0.4), ((1.0, 0.4, 0.8, 0.6), 1, 0.1)]
     worst = 0
     with mpmath.workdps(50):
@@ -438,7 +438,7 @@ def _gbar():
     if own_ok:
         n, agree = _numeric_ddg_evidence()
         lines.append(f"eq:supp-sp-ddg itself only checked here: {n} slits, 50-digit finite differences of "
-                     f"numeric.reference agree with kbar_g * bracket to 15 digits: {agree}.")
+                     f"numeric.slits.reference agree with kbar_g * bracket to 15 digits: {agree}.")
         if not agree:
             return failed(f"cited eq:supp-sp-ddg not proved ({m_ddg}) and the numbers disagree", *lines)
         return checked(f"cited eq:supp-sp-ddg not proved ({m_ddg}); numeric evidence only: {n} slits, "

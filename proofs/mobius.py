@@ -127,7 +127,7 @@ def _gei():
         "Denominator (1 + c_A c_B) - x s_A s_B >= 1 + cos(A + B) > 0 for |x| <= 1, A + B < pi.",
     ]
     # numeric corroboration against the general 3D-vector slit (reference, a != c in general code)
-    from numeric.reference import reference_gbar
+    from numeric.slits.reference import reference_gbar
     worst = mpmath.mpf(0)
     with mpmath.workdps(40):
         for (av, bv), Kv, xv in _SAMPLES:
@@ -265,7 +265,7 @@ def _loop():
     if not l["reduction"].is_zero:
         return failed("reduction", l["reduction"].describe())
     # numeric corroboration: chain of the general 3D reference slits vs the closed form
-    from numeric.reference import reference_gbar
+    from numeric.slits.reference import reference_gbar
     loops = [([(0.3, 0.5), (0.4, 0.35), (0.25, 0.6), (0.5, 0.45)], 1.0),
              ([(0.02, 0.03), (0.04, 0.01), (0.03, 0.03), (0.05, 0.02)], 1e-4)]
     worst = mpmath.mpf(0)

@@ -12,8 +12,8 @@ from __future__ import annotations
 import mpmath
 import sympy as sp
 
-from numeric import spring as NS
-from numeric.reference import reference_angles, reference_gbar
+from numeric.slits import spring as NS
+from numeric.slits.reference import reference_angles, reference_gbar
 from proofs.core import Lemma, checked, erratum, failed, proved
 from sqk_symbolic import spring as S
 
@@ -230,8 +230,8 @@ def _compatible_states(slits, K):
     """Roots of g(x) = x in (-1, c_r): numeric.loop.Loop if available, else bisection on the
     loop residual of 3D-reference slits."""
     try:
-        from numeric.loop import Loop
-        from numeric.slit import Slit
+        from numeric.slits.loop import Loop
+        from numeric.slits.slit import Slit
         roots = Loop([Slit(*s, K) for s in slits]).compatible_states(dps=30)
         return [mpmath.mpf(r) for r in roots], "numeric.loop.Loop.compatible_states"
     except Exception:
@@ -254,7 +254,7 @@ def _compatible_states(slits, K):
                 else:
                     hi = mid
             roots.append((lo + hi) / 2)
-    return roots, "bisection on g(x) - x of 3D reference slits (numeric.loop not available)"
+    return roots, "bisection on g(x) - x of 3D reference slits (numeric.slits.loop not available)"
 
 
 @LEMMA.step("spring.zeros", equation="eq:sp-comp",

@@ -41,7 +41,7 @@ from types import SimpleNamespace
 import sympy as sp
 
 from sqk_symbolic.slit import ddg_bracket, ddg_bracket_cleared
-from numeric.precision import result, working
+from numeric.input.precision import result, working
 
 __all__ = [
     "S", "RULES", "GENS", "reduce_poly", "reduce_expr",
@@ -366,7 +366,7 @@ def check_interpolation():
 def _reals(ctx, triples):
     """(name, value, allowed range) triples converted to ``ctx``; a value that is not a finite
     real number (None, text, NaN, inf, complex) raises ValueError naming it -- never a NaN."""
-    from numeric.slit import real_input_mp
+    from numeric.input.numbers import real_input_mp
 
     return [real_input_mp(ctx, v, name, allowed) for name, v, allowed in triples]
 

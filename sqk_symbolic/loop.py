@@ -45,7 +45,7 @@ from functools import lru_cache
 import mpmath
 import sympy as sp
 
-from numeric.precision import result, to_ctx, working
+from numeric.input.precision import result, to_ctx, working
 
 from . import slit as _slit
 

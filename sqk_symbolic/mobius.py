@@ -52,7 +52,7 @@ def as_sympy(name, v, allowed):
     ``sympify``).  None, bools, NaN, infinities and non-numeric text raise ValueError naming
     ``name`` and the ``allowed`` range."""
     if isinstance(v, str):
-        from numeric.parse import parse_exact
+        from numeric.input.parse import parse_exact
 
         try:
             v = parse_exact(v)

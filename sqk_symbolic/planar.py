@@ -21,7 +21,7 @@ from types import SimpleNamespace
 import sympy as sp
 
 from sqk_symbolic.slit import ddg_bracket, ddg_bracket_cleared
-from numeric.precision import working
+from numeric.input.precision import working
 
 from . import ellipse as E
 

@@ -51,7 +51,7 @@ def c1_hat(slits, K, x):
     (:func:`sqk_symbolic.loop.gbar`).  Returns a SymPy expression; raises ``ValueError``
     outside the domain (from ``gbar``) or for a wrong number of slits.  Exact rational
     input builds a large nested expression (~15000 operations for four general slits); for
-    numbers pass SymPy Floats of the wanted precision, or use :mod:`numeric.spring`.
+    numbers pass SymPy Floats of the wanted precision, or use :mod:`numeric.slits.spring`.
     """
     from .loop import gbar
 

@@ -1,4 +1,4 @@
-"""Hypothesis strategies and seeded generators for the tests (they live in numeric.samples,
+"""Hypothesis strategies and seeded generators for the tests (they live in numeric.tools.samples,
 so that the installed ``sqk check`` draws the same corner-covering samples)."""
-from numeric.samples import *  # noqa: F401,F403
-from numeric.samples import __all__  # noqa: F401
+from numeric.tools.samples import *  # noqa: F401,F403
+from numeric.tools.samples import __all__  # noqa: F401

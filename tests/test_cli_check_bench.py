@@ -10,7 +10,7 @@ import mpmath
 import pytest
 import sympy as sp
 
-from numeric import bench, check, cli
+from numeric.tools import bench, check, cli
 
 
 def test_check_passes_in_process(tmp_path, capsys):
@@ -84,7 +84,7 @@ def test_check_reports_missing_module(monkeypatch):
 def test_compiled_closed_form_uses_private_context():
     x = sp.Symbol("x", real=True)
     f = check.compile_expr(sp.acos(x) + sp.sqrt(2) * sp.pi, (x,))
-    from numeric.precision import result, working
+    from numeric.input.precision import result, working
     with mpmath.workdps(15):
         with working(60) as ctx:
             v = result(f(ctx, ctx.mpf("0.5")), 60)
@@ -120,19 +120,19 @@ def test_bench_quick_writes_json(tmp_path, capsys, monkeypatch):
         assert r["digits"] >= need, r
         assert r["seconds_per_eval"] > 0 and r["evals_per_second"] > 0
     assert data["pattern"] is None and data["energy"] is None
-    assert "numeric.bench_pattern not available" in text
+    assert "numeric.tools.bench_pattern not available" in text
 
 
 def test_bench_includes_optional_groups(monkeypatch, tmp_path, capsys):
     _without_optional_groups(monkeypatch)
-    fake = types.ModuleType("numeric.bench_pattern")
+    fake = types.ModuleType("numeric.tools.bench_pattern")
     fake.rows = lambda quick: [{"case": "3x3", "quick": quick, "seconds": 0.5}]
-    monkeypatch.setitem(sys.modules, "numeric.bench_pattern", fake)
+    monkeypatch.setitem(sys.modules, "numeric.tools.bench_pattern", fake)
     monkeypatch.setattr(bench, "MP_DIGITS", (15,))
     monkeypatch.setattr(bench, "QUICK_MP_DIGITS", (15,))
     out = tmp_path / "b.json"
     assert bench.main(["--quick", "--json", str(out), "--no-progress"]) == 0
     text = capsys.readouterr().out
-    assert "[pattern] numeric.bench_pattern" in text and "3x3" in text
+    assert "[pattern] numeric.tools.bench_pattern" in text and "3x3" in text
     data = json.loads(out.read_text())
     assert data["pattern"] == [{"case": "3x3", "quick": True, "seconds": 0.5}]

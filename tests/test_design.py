@@ -1,4 +1,4 @@
-"""Design of compatible patterns (numeric.design, eq:supp-sp-opt-loop).
+"""Design of compatible patterns (numeric.patterns.design, eq:supp-sp-opt-loop).
 
 The designed pattern is checked independently of the optimiser: its compatible states are
 searched afresh, the 3 x 3 case is compared with numeric.loop.Loop, and every hinge of the
@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from numeric.design import DesignError
-from numeric.pattern import Tessellation
+from numeric.patterns.design import DesignError
+from numeric.patterns.pattern import Tessellation
 
 
 def all_hinge_gaps(tess, cfg):
@@ -33,7 +33,7 @@ def test_fig2c_design_3x3_at_zero():
     assert s == pytest.approx([-1.0, 0.0], abs=1e-9)
     assert d.loop().compatible_states() == pytest.approx(s, abs=1e-9)
     assert all_hinge_gaps(d, d.deploy(0.0)) < 1e-10
-    from numeric.kinematics import feasible_interval
+    from numeric.patterns.kinematics import feasible_interval
 
     hi = feasible_interval(d)[1]
     assert hi > 0.01

@@ -1,8 +1,8 @@
-"""Tests of the multispring / single-spring energy along the deployment path (numeric.energy).
+"""Tests of the multispring / single-spring energy along the deployment path (numeric.patterns.energy).
 
 Independent comparisons used here: central finite differences (gradients, Hessians), a
 separate loop over the exported JSON panel corners (energy), the SM's eta formula with cross
-products (constraint), the rigid-panel kinematics of numeric.kinematics (the orientation of
+products (constraint), the rigid-panel kinematics of numeric.patterns.kinematics (the orientation of
 the opening), the small-K series eq:es of the single-spring model, and hand-built
 rotating-squares patterns (planar: a floppy mechanism, E = 0 on the whole path).
 """
@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from numeric import energy as en
+from numeric.patterns import energy as en
 
 
 # ----------------------------------------------------------------------------------------
@@ -84,7 +84,7 @@ def rs_plane():
 
 @pytest.fixture(scope="module")
 def tess5():
-    pattern = pytest.importorskip("numeric.pattern")
+    pattern = pytest.importorskip("numeric.patterns.pattern")
     return pattern.Tessellation.square(5, 5, math.pi / 3, 1.0, kb=0.4)
 
 
@@ -176,8 +176,8 @@ def test_theta_is_pi_minus_omega_with_the_sm_eta(rs_sphere, rs_plane):
 def test_energy_recomputed_from_exported_corners(path5):
     for rec in path5[::5]:
         text = rec.configuration.to_json()
-        # the deploy schema (numeric.export, shared with Configuration.to_json) plus extensions
-        from numeric.export import validate_json
+        # the deploy schema (numeric.exports.export, shared with Configuration.to_json) plus extensions
+        from numeric.exports.export import validate_json
 
         doc = validate_json(text, extensions=True)
         assert doc["spring_length"] == "chord"
@@ -217,7 +217,7 @@ def test_orientation_agrees_with_the_rigid_panel_kinematics(tess5):
 
 
 def test_planar_parallelogram_shell_is_floppy():
-    pattern = pytest.importorskip("numeric.pattern")
+    pattern = pytest.importorskip("numeric.patterns.pattern")
     tess = pattern.Tessellation.square(5, 5, math.pi / 3, 0.0, kb=0.4)
     recs = en.energy_path(tess, 10)
     scale = recs[0].configuration.model.energy_scale
@@ -236,7 +236,7 @@ def test_rotating_squares_plane_floppy_sphere_not(rs_plane, rs_sphere):
 
 
 def test_isolated_designed_state_has_no_zero_mode():
-    pattern = pytest.importorskip("numeric.pattern")
+    pattern = pytest.importorskip("numeric.patterns.pattern")
     tess = pattern.Tessellation.square(3, 3, 1.0, 1.0, kb=0.4).design(0.0).tess
     recs = en.energy_path(tess, [-0.5, 0.0])
     assert recs[-1].energy / recs[-1].configuration.model.energy_scale < 1e-20
@@ -273,7 +273,7 @@ def test_mpmath_polish(rs_sphere):
 def test_single_spring_model_vs_small_k_series():
     """eq:es: E_S/(k_S b_1^2) = (1/8)(sum a_i b_i)^2 K^2 sin^4(beta_1) + O(L^6 K^3): the
     relative error of the leading term must fall like K."""
-    pattern = pytest.importorskip("numeric.pattern")
+    pattern = pytest.importorskip("numeric.patterns.pattern")
     errs = []
     for K in (0.02, 0.002):
         tess = pattern.Tessellation.square(3, 3, 1.0, K, kb=0.4)
@@ -307,8 +307,8 @@ def test_bad_input(rs_sphere):
 
 
 def test_cli_writes_files(tmp_path, capsys):
-    pytest.importorskip("numeric.pattern")
-    from numeric.energy_cli import main
+    pytest.importorskip("numeric.patterns.pattern")
+    from numeric.tools.energy_cli import main
 
     out = tmp_path / "e"
     code = main(["--M", "3", "--N", "3", "--side", "pi/3", "--K", "1,0", "--kb", "0.4",
@@ -329,7 +329,7 @@ def test_barrier_scales_like_k_squared_for_small_k():
     """Fig. 3 / eq:es: at fixed panel size the barrier E(cos(omega) = 0) ~ K^2 as K -> 0
     (the symmetric Moebius pattern has its barrier at cos(omega) = 0).  The local exponent
     between K = 0.05 and 0.1 must be 2 up to the O(K) correction."""
-    pattern = pytest.importorskip("numeric.pattern")
+    pattern = pytest.importorskip("numeric.patterns.pattern")
     E = {}
     for K in (0.05, 0.1):
         tess = pattern.Tessellation.square(5, 5, math.pi / 3, K, kb=0.4)
@@ -342,7 +342,7 @@ def test_barrier_scales_like_k_squared_for_small_k():
 def test_fig_s7_designed_patterns_two_zeros_and_barrier_order():
     """Fig. S7: 5 x 5, K = 1, side pi/3, designed compatible at cos(omega*) = 0, 1/sqrt(2)
     (and 1 for k^b = k^d): two zeros each; the barrier is lower when the states are closer."""
-    pattern = pytest.importorskip("numeric.pattern")
+    pattern = pytest.importorskip("numeric.patterns.pattern")
     base = pattern.Tessellation.square(5, 5, math.pi / 3, 1.0, kb=0.4)
     barriers = []
     for cs in (0.0, 1 / math.sqrt(2), 1.0):
@@ -360,7 +360,7 @@ def test_fig_s7_designed_patterns_two_zeros_and_barrier_order():
 def test_12x12_path_reaches_the_second_compact_state():
     """Large shell: the followed branch loses stability on the way (model.jumps) and the
     solver continues on the neighbouring minimum; the path still ends at E = 0."""
-    pattern = pytest.importorskip("numeric.pattern")
+    pattern = pytest.importorskip("numeric.patterns.pattern")
     tess = pattern.Tessellation.square(12, 12, math.pi / 3, 1.0, kb=0.4)
     m = en.SpringModel.from_tessellation(tess)
     recs = en.energy_path(m, 50, configurations=False)
@@ -372,7 +372,7 @@ def test_small_curvature_is_stable_and_continuous():
     """K -> 0 (sphere radius up to 1/sqrt(1e-4) = 100 panel-sizes): E(cos(omega) = 0)/K^2
     tends to a finite limit (barrier ~ K^2, Fig. 3) without round-off blow-up, and K = 0
     gives E = 0; the O(K) correction makes the two ratios agree to ~K."""
-    pattern = pytest.importorskip("numeric.pattern")
+    pattern = pytest.importorskip("numeric.patterns.pattern")
     ratio = {}
     for K in (1e-4, 2e-4):
         tess = pattern.Tessellation.square(5, 5, math.pi / 3, K, kb=0.4)
@@ -442,7 +442,7 @@ def test_bad_input_messages(rs_sphere, capsys):
             en.hessian_spectrum(rs_sphere, bad)
     with pytest.raises(ValueError, match="progress"):
         en.energy_path(rs_sphere, 2, progress="yes")
-    from numeric.energy_cli import main
+    from numeric.tools.energy_cli import main
 
     assert main(["--M", "3", "--N", "3", "--design", "1.5", "--no-progress"]) == 2
     assert "(-1, 1]" in capsys.readouterr().err

@@ -1,4 +1,4 @@
-"""Deployment kinematics and compatible states (numeric.kinematics).
+"""Deployment kinematics and compatible states (numeric.patterns.kinematics).
 
 Independent checks: panel congruence and hinge gaps are measured on the 3D corners of the
 deployed panels; cos(omega) is measured with eta of SM Sec. VI.B on those corners; the 3x3
@@ -12,10 +12,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from numeric.kinematics import (DeploymentDomainError, FloppyTessellationError,
+from numeric.patterns.kinematics import (DeploymentDomainError, FloppyTessellationError,
                                 feasible_interval, loop_mismatch, relation_mismatches)
-from numeric.loop import FloppyLoopError
-from numeric.pattern import Tessellation
+from numeric.slits.loop import FloppyLoopError
+from numeric.patterns.pattern import Tessellation
 
 
 def eta(v1, v2, v3):
@@ -170,7 +170,7 @@ def test_deploy_domain():
 
 
 def test_configuration_json():
-    from numeric.export import validate_json
+    from numeric.exports.export import validate_json
 
     t = Tessellation.square(4, 3, 1.0, 1, kb=0.4)
     cfg = t.deploy(-0.3)
@@ -224,9 +224,9 @@ def test_property_one_or_two_states(size, K, kbs, kds):
 def test_non_numbers_give_the_documented_errors(bad, shown):
     """Not a number -> the module's ValueError subclass naming the argument and its range
     (used to be TypeError for None and 'could not convert string to float' for text)."""
-    from numeric.design import DesignError, design
-    from numeric.kinematics import DeploymentDomainError, deploy
-    from numeric.pattern import PatternError, Tessellation
+    from numeric.patterns.design import DesignError, design
+    from numeric.patterns.kinematics import DeploymentDomainError, deploy
+    from numeric.patterns.pattern import PatternError, Tessellation
     with pytest.raises(PatternError, match=r"side must be a finite real number in \(0, ") as e1:
         Tessellation.square(3, 3, bad, 1)
     with pytest.raises(PatternError, match=r"K must be a finite real number in \[0, inf\)"):

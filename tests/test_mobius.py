@@ -4,7 +4,7 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 
-from numeric.reference import reference_gbar
+from numeric.slits.reference import reference_gbar
 from sqk_symbolic.mobius import (derive_composition, derive_cosbeta_from_area, derive_half_turn,
                                  derive_loop, mobius_PQ, mobius_loop, mobius_map)
 from tests.strategies import mobius_loops
@@ -154,7 +154,7 @@ def test_loop_matches_general_closed_form():
 @pytest.mark.parametrize("x, shown", [(None, "got None"), ("abc", "got the text 'abc'"),
                                       (float("nan"), "got nan")])
 def test_non_numbers_are_rejected_not_sympified(x, shown):
-    """Text goes through numeric.parse (never sympify): 'abc' used to become a Symbol;
+    """Text goes through numeric.input.parse (never sympify): 'abc' used to become a Symbol;
     NaN and None gave AttributeError/garbage."""
     with pytest.raises(ValueError, match=r"x = cos\(beta\) must be a (finite )?real number "
                                          r"in \[-1, 1\]") as err:

@@ -1,4 +1,4 @@
-"""numeric.loop / numeric.mobius: the loop function g = g1 o g2 o g3 o g4 (eq:sp-comp)
+"""numeric.slits.loop / numeric.slits.mobius: the loop function g = g1 o g2 o g3 o g4 (eq:sp-comp)
 against a chain of 3D-vector reference slits, mpmath.diff, the Moebius closed form, and its
 compatible states and feasible domain."""
 from fractions import Fraction
@@ -7,10 +7,10 @@ import mpmath
 import numpy as np
 import pytest
 
-from numeric.loop import FloppyLoopError, Loop
-from numeric.mobius import mobius_loop, mobius_pq
-from numeric.reference import reference_angles, reference_gbar
-from numeric.slit import Slit
+from numeric.slits.loop import FloppyLoopError, Loop
+from numeric.slits.mobius import mobius_loop, mobius_pq
+from numeric.slits.reference import reference_angles, reference_gbar
+from numeric.slits.slit import Slit
 
 # Slit tuples (a, b, c, d) found by a small random search (seeded script, kept here as data):
 # each loop exhibits one case of SM Fig. S3 / main-text Fig. 2(d).

@@ -1,6 +1,6 @@
 """Float64 and mpmath results of the numeric layer against the independent reference.
 
-The reference is :mod:`numeric.reference` (the void built from 3D vectors, its angle
+The reference is :mod:`numeric.slits.reference` (the void built from 3D vectors, its angle
 measured) at 60 digits, with derivatives by ``mpmath.diff`` (``numeric.check.ref_slit`` /
 ``ref_loop``, which add the guard digits the degenerate corners need).  Nothing here
 compares a closed form with itself.
@@ -24,10 +24,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import tests.strategies as S
-from numeric.check import ref_loop, ref_slit
-from numeric.loop import Loop
-from numeric.mobius import mobius_loop
-from numeric.slit import Slit
+from numeric.tools.check import ref_loop, ref_slit
+from numeric.slits.loop import Loop
+from numeric.slits.mobius import mobius_loop
+from numeric.slits.slit import Slit
 
 EPS = 2.0 ** -52
 C = 100 * EPS  # constant of the branch-point growth terms
@@ -119,7 +119,7 @@ def test_float64_compact_slope_of_extreme_kite():
 
 
 def S_reference_angles(p, alpha):
-    from numeric.reference import reference_angles
+    from numeric.slits.reference import reference_angles
     return reference_angles(*p.slit.args, alpha, REF_DPS)
 
 

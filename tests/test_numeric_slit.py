@@ -1,5 +1,5 @@
-"""numeric.slit: the stable closed forms of one slit against the 3D-vector reference
-(numeric.reference), mpmath.diff, the Moebius form and the K -> 0 limit."""
+"""numeric.slits.slit: the stable closed forms of one slit against the 3D-vector reference
+(numeric.slits.reference), mpmath.diff, the Moebius form and the K -> 0 limit."""
 import math
 from fractions import Fraction
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 import sympy
 
-from numeric.reference import reference_angles, reference_gbar
-from numeric.slit import Slit
+from numeric.slits.reference import reference_angles, reference_gbar
+from numeric.slits.slit import Slit
 
 PI = math.pi
 

@@ -1,6 +1,6 @@
 """Robustness of the numeric layer: bad input, untouched global precision, threads, corners.
 
-* every public function of numeric.slit / numeric.loop / numeric.mobius raises ValueError
+* every public function of numeric.slits.slit / numeric.slits.loop / numeric.slits.mobius raises ValueError
   naming the problem for each kind of bad input;
 * ``mpmath.mp.dps`` / ``mp.prec`` are the caller's after every public call (also after an
   error inside a private precision context);
@@ -17,10 +17,10 @@ import pytest
 from hypothesis import given, settings
 
 import tests.strategies as S
-from numeric.check import ref_slit
-from numeric.loop import Loop
-from numeric.mobius import mobius_loop
-from numeric.slit import Slit
+from numeric.tools.check import ref_slit
+from numeric.slits.loop import Loop
+from numeric.slits.mobius import mobius_loop
+from numeric.slits.slit import Slit
 
 GOOD = (0.5, 0.375, 0.4375, 0.4375)      # a + b = c + d exactly in binary
 KITE = (0.5, 0.125, 0.125, 0.5)          # feasible cos(alpha) only near 1
@@ -91,7 +91,7 @@ def test_other_slit_and_loop_methods_reject_bad_dps(dps):
     for call in (lambda: s.slope_at_compact(dps=dps), lambda: s.values(dps=dps),
                  lambda: s.gbar_inverse(-0.5, dps=dps),
                  lambda: loop.slope_at_compact(dps=dps),
-                 lambda: __import__("numeric.mobius", fromlist=["x"]).mobius_pq(
+                 lambda: __import__("numeric.slits.mobius", fromlist=["x"]).mobius_pq(
                      [(0.5, 0.375)] * 4, 1, dps=dps)):
         with pytest.raises(ValueError, match="dps"):
             call()

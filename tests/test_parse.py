@@ -5,7 +5,7 @@ import mpmath
 import pytest
 import sympy as sp
 
-from numeric.parse import ExpressionError, parse_exact, parse_list, parse_number
+from numeric.input.parse import ExpressionError, parse_exact, parse_list, parse_number
 
 
 @pytest.mark.parametrize("text, value", [

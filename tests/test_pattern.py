@@ -1,4 +1,4 @@
-"""Undeployed M x N patterns (numeric.pattern): boundary, cut ratios, great circles, precision,
+"""Undeployed M x N patterns (numeric.patterns.pattern): boundary, cut ratios, great circles, precision,
 bad input, data contract and exports.  Geometry is checked with 3D vectors (arc lengths
 ``atan2(|p x q|, p.q)``, triple products), independently of the solver's gnomonic chart."""
 import json
@@ -8,8 +8,8 @@ import mpmath
 import numpy as np
 import pytest
 
-from numeric.export import validate_json
-from numeric.pattern import (ConvergenceError, InfeasiblePatternError, PatternError,
+from numeric.exports.export import validate_json
+from numeric.patterns.pattern import (ConvergenceError, InfeasiblePatternError, PatternError,
                              Tessellation)
 
 
@@ -130,9 +130,9 @@ def test_small_K_is_continuous():
 def test_doctests():
     import doctest
 
-    import numeric.pattern
+    import numeric.patterns.pattern
 
-    assert doctest.testmod(numeric.pattern).failed == 0
+    assert doctest.testmod(numeric.patterns.pattern).failed == 0
 
 
 @pytest.mark.parametrize("kw", [dict(kb=0.0), dict(kb=1.0), dict(kb=0.4, kd=1.2),
@@ -215,7 +215,7 @@ def test_json_obj_and_png(tmp_path):
     obj = t.to_obj()
     assert obj.count("\nv ") == 4 * 12 and obj.count("\nf ") == 12
     pytest.importorskip("matplotlib")
-    from numeric.export import plot
+    from numeric.exports.export import plot
 
     for view in ("pattern", "3d"):
         path = tmp_path / f"p_{view}.png"
@@ -224,7 +224,7 @@ def test_json_obj_and_png(tmp_path):
 
 
 def test_cli(tmp_path, capsys):
-    from numeric.pattern_cli import main
+    from numeric.tools.pattern_cli import main
 
     out = tmp_path / "p.json"
     assert main(["pattern", "--M", "3", "--N", "3", "--side", "pi/3", "--K", "1", "--kb",
@@ -263,7 +263,7 @@ def test_50x50_pattern_and_deploy():
 
 
 def test_bench_rows_quick():
-    from numeric.bench_pattern import rows
+    from numeric.tools.bench_pattern import rows
 
     out = rows(quick=True)
     tasks = {r["task"] for r in out}

@@ -5,7 +5,7 @@ import mpmath
 import pytest
 import sympy as sp
 
-from numeric.precision import check_dps, result, to_ctx, working
+from numeric.input.precision import check_dps, result, to_ctx, working
 
 
 def test_result_keeps_digits_at_low_global_precision():

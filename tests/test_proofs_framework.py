@@ -72,7 +72,7 @@ def test_unknown_lemma():
 
 
 def test_sqk_cli_help(capsys):
-    from numeric import cli
+    from numeric.tools import cli
     assert cli.main(["--help"]) == 0
     assert "prove" in capsys.readouterr().out
     assert cli.main(["frobnicate"]) == 2

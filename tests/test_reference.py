@@ -7,7 +7,7 @@ closed forms elsewhere.
 import mpmath
 import pytest
 
-from numeric.reference import reference_angles, reference_gbar, slit_points
+from numeric.slits.reference import reference_angles, reference_gbar, slit_points
 
 
 def _dist(p, q, K):

@@ -5,7 +5,7 @@ import mpmath
 import pytest
 from hypothesis import given, settings
 
-from numeric.spring import alpha1_hat, single_spring_energy, spring_elongation, spring_state
+from numeric.slits.spring import alpha1_hat, single_spring_energy, spring_elongation, spring_state
 from proofs.spring import GENERAL, MOBIUS, _printed_c1hat, _slope, taylor_errors, vector_elongation
 from tests.strategies import loop_points
 
@@ -58,8 +58,8 @@ def test_undeployed_state_has_zero_energy_and_printed_rule_does_not():
 
 
 def test_energy_vanishes_at_compatible_states():
-    from numeric.loop import Loop
-    from numeric.slit import Slit
+    from numeric.slits.loop import Loop
+    from numeric.slits.slit import Slit
     for slits in (GENERAL, GENERAL2, MOB):
         roots = Loop([Slit(*s, 1.0) for s in slits]).compatible_states(dps=30)
         assert len(roots) == 2
@@ -114,7 +114,7 @@ def test_hypothesis_energy_float_vs_mp(lp):
 def test_state_matches_printed_triangle_relations_and_3d_chain():
     """spring_state's haversine forms vs the printed cosine/sine rules eq:cosq1sk,
     eq:cosbeta1L, and alpha_hat_1 vs beta_2 measured on a chain of 3D reference slits."""
-    from numeric.reference import reference_angles
+    from numeric.slits.reference import reference_angles
     xv = mpmath.mpf("-0.3")
     st = spring_state(_with_K(GENERAL, 1.0), xv, dps=40)
     a1, b1, c1, d1 = GENERAL[0]
@@ -168,7 +168,7 @@ def test_symbolic_energy_matches_vector_construction():
 
 
 def test_accepts_slit_objects():
-    from numeric.slit import Slit
+    from numeric.slits.slit import Slit
     objs = [Slit(*s, 1) for s in GENERAL]
     for dps in (None, 30):
         a = single_spring_energy(objs, -0.3, dps=dps)

@@ -14,7 +14,7 @@ import sympy as sp
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from numeric.reference import reference_angles, reference_gbar
+from numeric.slits.reference import reference_angles, reference_gbar
 from sqk_symbolic import ellipse as E
 from tests.strategies import slit_points, x_range
 

@@ -12,7 +12,7 @@ import sympy as sp
 from hypothesis import given, settings
 
 import sqk_symbolic.loop as L
-from numeric.reference import reference_angles, reference_gbar
+from numeric.slits.reference import reference_angles, reference_gbar
 from tests.strategies import loop_points, slit_points, x_range
 
 KINDS = ("zero", "tiny", "small", "moderate", "near_max")

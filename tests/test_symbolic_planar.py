@@ -13,7 +13,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from numeric.reference import reference_angles
+from numeric.slits.reference import reference_angles
 from sqk_symbolic import ellipse as E
 from sqk_symbolic import planar as Pl
 from tests.strategies import SHAPE_KINDS, slit_points, x_range

@@ -11,7 +11,7 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 
-from numeric.reference import reference_angles, slit_points as ref_points
+from numeric.slits.reference import reference_angles, slit_points as ref_points
 from sqk_symbolic import algebra as alg
 from sqk_symbolic import slit as S
 from tests.strategies import slit_points, x_range

@@ -40,7 +40,7 @@ def loop_figure(path=HERE / "loop_fig2d.png"):
 
 
 def main():
-    from numeric import energy_cli, pattern_cli
+    from numeric.tools import energy_cli, pattern_cli
 
     loop_figure()
     pattern_cli.main(["pattern", "--M", "5", "--N", "5", "--side", "pi/3", "--kb", "0.4",

@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .precision import check_dps, result, working
-from .slit import Slit, eval_exact, real_input_float, real_input_mp, show_number
+from numeric.input.precision import check_dps, result, working
+from numeric.slits.slit import Slit
+from numeric.input.numbers import eval_exact, real_input_float, real_input_mp, show_number
 
 __all__ = ["mobius_loop", "mobius_pq"]
 

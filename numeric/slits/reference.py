@@ -16,7 +16,7 @@ Side notation (used throughout the package): a = |F2 X1|, b = |X1 F1|, c = |F1 X
 d = |X2 F2|; alpha at F2, beta at X1, gamma at F1, delta at X2 (eq:supp-sp-cos-1,
 eq:supp-sp-cos-2).
 
-All evaluation is in a private mpmath context (see :mod:`numeric.precision`); the global
+All evaluation is in a private mpmath context (see :mod:`numeric.input.precision`); the global
 precision is read, never assigned.  ``dps=None`` means "the caller's current
 ``mpmath.mp.dps``": use that under ``mpmath.diff``, which raises the working precision and
 takes tiny steps -- a fixed ``dps`` would round the function values coarser than the step
@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import mpmath
 
-from .precision import result, to_ctx, working
+from numeric.input.precision import result, to_ctx, working
 
 __all__ = ["slit_points", "reference_angles", "reference_gbar"]
 

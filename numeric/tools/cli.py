@@ -3,7 +3,7 @@
 ``sqk COMMAND [ARGS]``: each command is implemented by a module with a ``main(argv)``
 function, imported only when the command is used (so ``sqk prove`` does not import scipy
 and ``sqk bench`` does not build symbolic derivations).  User text is parsed only by
-:mod:`numeric.parse` (a safe grammar), never by ``eval`` or ``sympify``.
+:mod:`numeric.input.parse` (a safe grammar), never by ``eval`` or ``sympify``.
 """
 from __future__ import annotations
 
@@ -12,12 +12,12 @@ import sys
 
 COMMANDS = {
     "prove": ("proofs.runner", "run the lemma proofs (same as python -m proofs)"),
-    "check": ("numeric.check", "cross-check every closed form against independent computations"),
-    "bench": ("numeric.bench", "measure time per evaluation against digits achieved"),
-    "pattern": ("numeric.pattern_cli", "build an undeployed M x N pattern and export it"),
-    "deploy": ("numeric.pattern_cli", "deploy a pattern to a given cos(omega) and export it"),
-    "design": ("numeric.pattern_cli", "design a pattern compatible at a chosen cos(omega*)"),
-    "energy": ("numeric.energy_cli", "energy along the deployment path (single/multispring)"),
+    "check": ("numeric.tools.check", "cross-check every closed form against independent computations"),
+    "bench": ("numeric.tools.bench", "measure time per evaluation against digits achieved"),
+    "pattern": ("numeric.tools.pattern_cli", "build an undeployed M x N pattern and export it"),
+    "deploy": ("numeric.tools.pattern_cli", "deploy a pattern to a given cos(omega) and export it"),
+    "design": ("numeric.tools.pattern_cli", "design a pattern compatible at a chosen cos(omega*)"),
+    "energy": ("numeric.tools.energy_cli", "energy along the deployment path (single/multispring)"),
 }
 
 
@@ -38,7 +38,7 @@ def main(argv=None):
         print(f"sqk: unknown command {cmd!r}\n\n{_usage()}", file=sys.stderr)
         return 2
     module = importlib.import_module(COMMANDS[cmd][0])
-    if module.__name__ == "numeric.pattern_cli":
+    if module.__name__ == "numeric.tools.pattern_cli":
         return module.main([cmd] + rest)
     code = module.main(rest)
     return 0 if code is None else int(code)

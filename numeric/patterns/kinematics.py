@@ -6,7 +6,7 @@ opening angle at ``X1 = x[2,2]`` between the void side ``a`` (panel ``P[2,2]``) 
 (panel ``P[3,2]``); ``cos(omega) = -1`` is the undeployed (compact) state.  For a strip the
 slit is ``C[min(2, M-1), min(2, N-1)]``.  In the 3 x 3 loop of the main text this is
 ``beta_1`` (``tess.loop()`` acts on the same variable).  Conventions of the pattern:
-:mod:`numeric.pattern`.
+:mod:`numeric.patterns.pattern`.
 
 Relaxed tessellation
 --------------------
@@ -48,7 +48,7 @@ import math
 
 import numpy as np
 
-from .precision import check_dps, result, to_ctx, working
+from numeric.input.precision import check_dps, result, to_ctx, working
 
 __all__ = ["Configuration", "deploy", "compatible_states", "loop_of", "loop_slits",
            "FloppyTessellationError", "IncompatibleCountError", "DeploymentDomainError",
@@ -71,7 +71,7 @@ class DeploymentDomainError(ValueError):
 # slit objects of a tessellation
 # ----------------------------------------------------------------------------------------
 def _slit_cls():
-    from .slit import Slit
+    from numeric.slits.slit import Slit
 
     return Slit
 
@@ -127,7 +127,7 @@ def loop_slits(tess, dps=None):
 def loop_of(tess, dps=None):
     """numeric.loop.Loop of the 3 x 3 part around P[2,2]; ``dps``: slits from the sides at
     ``dps`` digits (pattern built with ``dps``)."""
-    from .loop import Loop
+    from numeric.slits.loop import Loop
 
     return Loop(loop_slits(tess, dps))
 
@@ -148,7 +148,7 @@ class _Num:
 
 def _real_or_domain_error(value, name, allowed):
     """``value`` as a float; not a finite real number -> DeploymentDomainError naming it."""
-    from .slit import real_input_float
+    from numeric.input.numbers import real_input_float
 
     try:
         return float(real_input_float(value, name, allowed))
@@ -387,18 +387,18 @@ class Configuration:
         return self.tess.panel_ids
 
     def to_json(self):
-        from .export import configuration_json
+        from numeric.exports.export import configuration_json
 
         return configuration_json(self)
 
     def to_obj(self):
-        from .export import obj_text
+        from numeric.exports.export import obj_text
 
         return obj_text(self.corners, self.panel_ids)
 
     def plot(self, path, view="3d", title=None):
         """PNG of the deployed panels (``view`` = "3d" or "pattern")."""
-        from .export import plot
+        from numeric.exports.export import plot
 
         return plot(self.corners, self.tess.K, path, view=view, title=title)
 

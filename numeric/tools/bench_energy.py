@@ -1,4 +1,4 @@
-"""Benchmark rows for ``sqk bench``: energy along the deployment path (numeric.energy).
+"""Benchmark rows for ``sqk bench``: energy along the deployment path (numeric.patterns.energy).
 
 ``rows(quick)`` returns one dict per measurement (wall-clock seconds, reported, never
 asserted):
@@ -27,7 +27,7 @@ __all__ = ["rows", "slsqp_path"]
 
 
 def _shell(n, K=1.0):
-    from .pattern import Tessellation
+    from numeric.patterns.pattern import Tessellation
 
     return Tessellation.square(n, n, math.pi / 3, K, kb=0.4)
 
@@ -80,7 +80,7 @@ def slsqp_path(model, cos_list, start=None, ftol=1e-12, maxiter=300):
 
 
 def rows(quick: bool = False) -> list[dict]:
-    from .energy import SpringModel, energy_path
+    from numeric.patterns.energy import SpringModel, energy_path
 
     out = []
     steps5 = 100

@@ -9,13 +9,13 @@ second compatible state, so the whole feasible domain [-1, c_r] is exercised):
 * ``mpmath`` at 15, 30, 50, 100, 300 and 1000 digits (``dps``).
 
 "Digits achieved" is ``-log10`` of the worst absolute error (|g| <= 1) on a subset of the
-points against the *independent* reference (:mod:`numeric.reference`: the void built from 3D
+points against the *independent* reference (:mod:`numeric.slits.reference`: the void built from 3D
 vectors and its angle measured, chained through the four slits) at ``dps + 20`` digits
 (float64 modes: 40 digits).  Timings are wall-clock, best of a few repeats; they are
 printed and written to JSON, never asserted.
 
-Optional row groups from other modules are appended when importable: ``numeric.bench_pattern``
-and ``numeric.bench_energy``, each exposing ``rows(quick: bool) -> list[dict]``.
+Optional row groups from other modules are appended when importable: ``numeric.tools.bench_pattern``
+and ``numeric.tools.bench_energy``, each exposing ``rows(quick: bool) -> list[dict]``.
 
 Usage: ``sqk bench [--json FILE] [--quick]`` (default JSON file ``sqk-bench.json``).
 """
@@ -33,8 +33,8 @@ import time
 import mpmath
 import numpy as np
 
-from .precision import result, to_ctx, working
-from . import reference as _ref
+from numeric.input.precision import result, to_ctx, working
+from numeric.slits import reference as _ref
 
 __all__ = ["main", "loop_rows", "machine_info", "BENCH_SLITS", "BENCH_K"]
 
@@ -82,8 +82,8 @@ def machine_info():
 
 
 def _loop():
-    from .loop import Loop
-    from .slit import Slit
+    from numeric.slits.loop import Loop
+    from numeric.slits.slit import Slit
     return Loop([Slit(*s, K=BENCH_K) for s in BENCH_SLITS])
 
 
@@ -95,7 +95,7 @@ def _points(cr, n):
 
 
 def _reference_loop(x, dps):
-    """g(x) from numeric.reference (3D vectors), chained x -> g4 -> g3 -> g2 -> g1."""
+    """g(x) from numeric.slits.reference (3D vectors), chained x -> g4 -> g3 -> g2 -> g1."""
     with working(dps) as ctx:
         y = to_ctx(ctx, x)
         for s in reversed(BENCH_SLITS):
@@ -257,7 +257,7 @@ def _jsonable(v):
     return v
 
 
-OPTIONAL_GROUPS = (("pattern", "numeric.bench_pattern"), ("energy", "numeric.bench_energy"))
+OPTIONAL_GROUPS = (("pattern", "numeric.tools.bench_pattern"), ("energy", "numeric.tools.bench_energy"))
 
 
 def _parser():
@@ -297,7 +297,7 @@ def main(argv=None):
             bar.close()
     print(f"\nloop function g = g1 o g2 o g3 o g4 (eq:sp-comp), K = {BENCH_K}, slits {BENCH_SLITS}")
     print(f"domain [-1, c_r = {meta['c_r']:.12g}], compatible states {meta['compatible_states']}")
-    print("digits: -log10(worst |error|) vs numeric.reference (3D vectors) at dps + 20 "
+    print("digits: -log10(worst |error|) vs numeric.slits.reference (3D vectors) at dps + 20 "
           f"(float64: 40) on {meta['check_points']} points clustered at both ends "
           f"(closest to c_r: {meta['closest_to_c_r']:.1e});")
     print(f"interior: the same without points within {CORNER:g} (relative) of c_r, where g has "

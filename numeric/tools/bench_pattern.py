@@ -42,7 +42,7 @@ def _dense_baseline(tess):
     """Solve the pattern equations with dense least_squares + FD Jacobian; (time, residual)."""
     from scipy.optimize import least_squares
 
-    from .pattern import Tessellation
+    from numeric.patterns.pattern import Tessellation
 
     L = tess.layout
     free = L.free
@@ -71,7 +71,7 @@ def _fit(xs, ts):
 
 
 def rows(quick: bool = False) -> list[dict]:
-    from .pattern import Tessellation
+    from numeric.patterns.pattern import Tessellation
 
     sizes = QUICK_SIZES if quick else SIZES
     repeat = 1 if quick else 3

@@ -43,7 +43,7 @@ mode automatic differentiation) sparse Jacobian (scipy.sparse, ``splu``), starte
 K = 0 solution (one linear solve).  ``dps=N`` polishes with mpmath residuals (private
 context) and the float Jacobian (iterative refinement, ~13 digits per step).
 
-Data contract (used by numeric.energy, helper F) -- stable
+Data contract (used by numeric.patterns.energy, helper F) -- stable
 --------------------------------------------------------
 * ``tess.K, tess.M, tess.N, tess.side`` (floats / ints as given).
 * ``tess.panel_ids``: list of ``(i, j)``, row by row: ``j = 1..N`` outer, ``i = 1..M`` inner.
@@ -74,7 +74,7 @@ import numpy as np
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
-from .precision import check_dps, result, to_ctx, working
+from numeric.input.precision import check_dps, result, to_ctx, working
 
 __all__ = ["Tessellation", "PatternError", "InfeasiblePatternError", "ConvergenceError",
            "slerp", "geodesic_distance"]
@@ -331,7 +331,7 @@ class _Layout:
 # ----------------------------------------------------------------------------------------
 def _real_or_pattern_error(value, name, allowed):
     """``value`` as a float; not a finite real number -> PatternError naming it."""
-    from .slit import real_input_float
+    from numeric.input.numbers import real_input_float
 
     try:
         return float(real_input_float(value, name, allowed))
@@ -340,7 +340,7 @@ def _real_or_pattern_error(value, name, allowed):
 
 
 def _ratio_grid(k, M, N, name):
-    from .slit import real_input_float
+    from numeric.input.numbers import real_input_float
 
     try:
         arr = real_input_float(k, f"cut ratio {name}", "(0, 1) (scalar or (M-1, N-1) array)")
@@ -827,55 +827,55 @@ class Tessellation:
 
     # ------------------------------------------------------------------ delegation
     def deploy(self, cos_omega, dps=None):
-        """The relaxed tessellation at ``cos(omega)`` (see :mod:`numeric.kinematics`)."""
-        from .kinematics import deploy
+        """The relaxed tessellation at ``cos(omega)`` (see :mod:`numeric.patterns.kinematics`)."""
+        from numeric.patterns.kinematics import deploy
 
         return deploy(self, cos_omega, dps=dps)
 
     def loop(self, dps=None):
         """The :class:`numeric.loop.Loop` of the four slits around ``P[2,2]`` in ``cos(omega)``
         (``dps``: slit sides at that precision; needs a pattern built with ``dps``)."""
-        from .kinematics import loop_of
+        from numeric.patterns.kinematics import loop_of
 
         return loop_of(self, dps)
 
     def slits(self, dps=None):
         """The four loop slits (``Slit`` objects), in the order of :meth:`loop`."""
-        from .kinematics import loop_slits
+        from numeric.patterns.kinematics import loop_slits
 
         return loop_slits(self, dps)
 
     def compatible_states(self, dps=None):
         """All compatible cos(omega*) (1 or 2 values, -1 always included)."""
-        from .kinematics import compatible_states
+        from numeric.patterns.kinematics import compatible_states
 
         return compatible_states(self, dps=dps)
 
     def design(self, cos_omega_star, **kw):
         """Pattern near the given cut ratios compatible at cos(omega*) (eq:supp-sp-opt-loop)."""
-        from .design import design
+        from numeric.patterns.design import design
 
         return design(self, cos_omega_star, **kw)
 
     def energy_path(self, cos_omegas, model="multispring", dps=None, **kw):
         """Energy along the deployment path (SM Sec. VI): see :func:`numeric.energy.energy_path`."""
-        from .energy import energy_path
+        from numeric.patterns.energy import energy_path
 
         return energy_path(self, cos_omegas, model=model, dps=dps, **kw)
 
     def to_json(self):
-        from .export import pattern_json
+        from numeric.exports.export import pattern_json
 
         return pattern_json(self)
 
     def to_obj(self):
-        from .export import obj_text
+        from numeric.exports.export import obj_text
 
         return obj_text(self.corners(), self.panel_ids)
 
     def plot(self, path, view="pattern", title=None):
         """PNG of the undeployed panels (``view`` = "pattern" or "3d")."""
-        from .export import plot
+        from numeric.exports.export import plot
 
         return plot(self.corners(), self.K, path, view=view, title=title)
 

@@ -31,8 +31,8 @@ import math
 
 import numpy as np
 
-from .kinematics import DeploymentDomainError, deploy, relation_mismatches
-from .pattern import PatternError, Tessellation
+from numeric.patterns.kinematics import DeploymentDomainError, deploy, relation_mismatches
+from numeric.patterns.pattern import PatternError, Tessellation
 
 __all__ = ["design", "DesignError", "DesignResult"]
 
@@ -66,7 +66,7 @@ def design(tess, cos_omega_star, kbar=None, maxiter=200, ftol=1e-12, bounds=(0.0
     """
     from scipy.optimize import minimize
 
-    from .slit import real_input_float
+    from numeric.input.numbers import real_input_float
 
     try:
         x_star = float(real_input_float(cos_omega_star, "cos(omega*)", "(-1, 1]"))

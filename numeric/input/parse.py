@@ -18,7 +18,7 @@ sqrt(2)/2
 >>> parse_number("__import__('os')")  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-numeric.parse.ExpressionError: unsupported syntax in "__import__('os')": only numbers, ...
+numeric.input.parse.ExpressionError: unsupported syntax in "__import__('os')": only numbers, ...
 """
 from __future__ import annotations
 
@@ -120,7 +120,7 @@ def parse_number(text, dps=None):
         if isinstance(value, complex) or not math.isfinite(value):
             raise ExpressionError(f"{text!r} is not a finite real number")
         return float(value)
-    from .precision import result, to_ctx, working
+    from numeric.input.precision import result, to_ctx, working
 
     exact = parse_exact(text)
     with working(dps) as ctx:

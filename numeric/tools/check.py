@@ -3,12 +3,12 @@
 For each formula of the paper the command evaluates, at ``--samples`` random slits or loops
 (corners included: K = 0 and K -> 0, K near its bound (a+b) sqrt(K) -> pi, thin and
 nearly compact voids, nearly coincident foci, very short and long sides, kites, Moebius
-slits; see :mod:`numeric.samples`),
+slits; see :mod:`numeric.tools.samples`),
 
 (i)   ``sym``: the SymPy closed form of :mod:`sqk_symbolic` compiled to mpmath and evaluated
       in a private context with generous guard digits (plus the cancellation it incurs at
       small scaled lengths and near the compact state);
-(ii)  ``ref``: the independent reference :mod:`numeric.reference` (3D vectors on the
+(ii)  ``ref``: the independent reference :mod:`numeric.slits.reference` (3D vectors on the
       sphere, angles measured), with derivatives by ``mpmath.diff`` at high precision
       (one-sided at the compact end of the domain);
 (iii) ``num``: the numeric layer (:class:`numeric.slit.Slit`, :class:`numeric.loop.Loop`,
@@ -49,19 +49,19 @@ from dataclasses import dataclass, field
 
 import mpmath
 
-from .precision import check_dps, result, to_ctx, working
-from . import reference as _ref
+from numeric.input.precision import check_dps, result, to_ctx, working
+from numeric.slits import reference as _ref
 
 __all__ = ["main", "run_checks", "Row", "compile_expr", "FORMULAS"]
 
 
 # ----------------------------------------------------------------------------------------
-# Samples (numeric.samples: the same corner coverage as the hypothesis tests)
+# Samples (numeric.tools.samples: the same corner coverage as the hypothesis tests)
 # ----------------------------------------------------------------------------------------
 
 def _strategies():
-    """The seeded sample generators of :mod:`numeric.samples` (no hypothesis needed)."""
-    return importlib.import_module("numeric.samples")
+    """The seeded sample generators of :mod:`numeric.tools.samples` (no hypothesis needed)."""
+    return importlib.import_module("numeric.tools.samples")
 
 
 # ----------------------------------------------------------------------------------------
@@ -282,12 +282,12 @@ def ref_loop(slits, x, n, dps):
 # ----------------------------------------------------------------------------------------
 
 def _num_slit(slit):
-    from .slit import Slit
+    from numeric.slits.slit import Slit
     return Slit(*slit[:4], K=slit[4])
 
 
 def _num_loop(slits):
-    from .loop import Loop
+    from numeric.slits.loop import Loop
     return Loop([_num_slit(s) for s in slits])
 
 
@@ -429,7 +429,7 @@ _SLIT_METHODS = {0: "gbar", 1: "gbar_prime", 2: "gbar_second"}
 def _slit_row(label, what, n, points, dps, compact):
     """gbar and its derivatives: sym (sqk_symbolic.loop), ref, num (Slit)."""
     row, sym_ok, num_ok = _sym_num_row(label, what, ("sqk_symbolic.loop", _SLIT_METHODS[n]),
-                                       ("numeric.slit", "Slit"))
+                                       ("numeric.slits.slit", "Slit"))
     if not row.available:
         return row
     floor = 1 if n == 0 else 0
@@ -463,7 +463,7 @@ def _slit_row(label, what, n, points, dps, compact):
 def _angles_row(points, dps):
     """alpha..delta from eq:supp-sp-cos-1/-2 (Slit.angles) against measured angles."""
     row = Row("eq:supp-sp-cos-2", "Slit.angles (alpha, beta, gamma, delta)")
-    ok, why = _available("numeric.slit", "Slit")
+    ok, why = _available("numeric.slits.slit", "Slit")
     if not ok:
         row.available, row.unavailable_reason = False, why
         return row
@@ -496,7 +496,7 @@ def _tf_row(points, dps):
     if not ok:
         row.available, row.unavailable_reason = False, why
         return row
-    num_ok, _ = _available("numeric.slit", "Slit")
+    num_ok, _ = _available("numeric.slits.slit", "Slit")
     for p in points:
         s, x, tag = p.slit, p.x, p.tag
         if x == 1 or tag.endswith("x-lower"):
@@ -547,7 +547,7 @@ def _chain_sym(slits, x, n, dps):
 def _loop_row(label, what, n, lpoints, dps, compact):
     row, sym_ok, num_ok = _sym_num_row(
         label, what, ("sqk_symbolic.loop", "loop_function" if n == 0 else "gbar_prime"),
-        ("numeric.loop", "Loop"))
+        ("numeric.slits.loop", "Loop"))
     if not row.available:
         return row
     floor = 1 if n == 0 else 0
@@ -585,7 +585,7 @@ def _loop_row(label, what, n, lpoints, dps, compact):
 def _mobius_row(mpoints, dps):
     row, sym_ok, num_ok = _sym_num_row("eq:sp-para-loop", "Moebius loop g^e (a=c, b=d)",
                                        ("sqk_symbolic.mobius", "mobius_loop"),
-                                       ("numeric.mobius", "mobius_loop"))
+                                       ("numeric.slits.mobius", "mobius_loop"))
     if not row.available:
         return row
     for p in mpoints:
@@ -599,7 +599,7 @@ def _mobius_row(mpoints, dps):
                 return _eval_sym(fn, dps, vals_, x, K, [v for s in slits for v in s.sides], 2)
             vals["sym"] = _sym_attempt(row, sym, tag, K)
         if num_ok:
-            from .mobius import mobius_loop
+            from numeric.slits.mobius import mobius_loop
             vals["num"] = _attempt(row, lambda: mobius_loop(pairs, K, x, dps=dps), tag, "num")
         row.samples += 1
         _compare(row, vals, 1, tag)
@@ -621,7 +621,7 @@ def _mobius_slit_row(mpoints, dps):
     row, sym_ok, num_ok = _sym_num_row("eq:sp-gei-para",
                                        "one Moebius slit g^e_i(y) = gbar(-y; a, b, a, b)",
                                        ("sqk_symbolic.mobius", "mobius_map"),
-                                       ("numeric.slit", "Slit"))
+                                       ("numeric.slits.slit", "Slit"))
     if not row.available:
         return row
     for p in mpoints:
@@ -644,10 +644,10 @@ def _mobius_slit_row(mpoints, dps):
 def _roots_row(loops, dps):
     """Compatible states (roots of eq:sp-comp) from Loop.compatible_states: -1 is a root,
     at most two roots (Theorem 1), a second root exactly when the independent criterion
-    (g'(-1) < 1 and g(c_r) >= c_r, cosine-rule chain of numeric.samples) says so, and the
+    (g'(-1) < 1 and g(c_r) >= c_r, cosine-rule chain of numeric.tools.samples) says so, and the
     reference loop function maps each root to itself."""
     row = Row("eq:sp-comp", "Loop.compatible_states: g(x*) = x*")
-    ok, why = _available("numeric.loop", "Loop")
+    ok, why = _available("numeric.slits.loop", "Loop")
     if not ok:
         row.available, row.unavailable_reason = False, why
         return row
@@ -764,7 +764,7 @@ def _printed_rows(points, dps):
         for r in rows.values():
             r.available, r.unavailable_reason = False, why
         return list(rows.values())
-    num_ok, _ = _available("numeric.slit", "Slit")
+    num_ok, _ = _available("numeric.slits.slit", "Slit")
     for p in points:
         s, x, tag = p.slit, p.x, p.tag
         if x == 1 or tag.endswith("x-lower"):
@@ -976,7 +976,7 @@ def format_table(rows, dps, min_digits):
                      f"{r.status(min_digits, dps)}")
     lines.append("")
     lines.append(f"pair columns: digits agreeing (capped at dps = {dps}); pass: >= {min_digits}.")
-    lines.append("sym = sqk_symbolic closed form, ref = numeric.reference (3D vectors, mpmath.diff),"
+    lines.append("sym = sqk_symbolic closed form, ref = numeric.slits.reference (3D vectors, mpmath.diff),"
                  " num = numeric layer at dps.")
     for r in rows:
         for note in r.notes:

@@ -50,7 +50,7 @@ from typing import NamedTuple
 
 import mpmath
 
-from numeric.precision import result, to_ctx, working
+from numeric.input.precision import result, to_ctx, working
 
 __all__ = [
     "SlitParams", "SlitPoint", "LoopCase", "LoopPoint",
@@ -172,7 +172,7 @@ def gbar_mp(slit, x, dps=_DPS):
     """cos(beta) at ``x = cos(alpha)`` (sp-cos-1 written with the two triangle angles).
 
     Only used to locate ``c_r``; the tests compare the package against
-    :mod:`numeric.reference`, not against this.
+    :mod:`numeric.slits.reference`, not against this.
     """
     with working(dps) as ctx:
         v = [to_ctx(ctx, t) for t in slit[:5]]

@@ -20,7 +20,7 @@ import sys
 
 import numpy as np
 
-from .parse import ExpressionError, parse_list, parse_number
+from numeric.input.parse import ExpressionError, parse_list, parse_number
 
 __all__ = ["main"]
 
@@ -65,8 +65,8 @@ def _ratios(text, M, N):
 
 
 def main(argv):
-    from .export import plot, write_outputs
-    from .pattern import Tessellation
+    from numeric.exports.export import plot, write_outputs
+    from numeric.patterns.pattern import Tessellation
 
     argv = list(argv)
     if not argv or argv[0] not in ("pattern", "deploy", "design"):

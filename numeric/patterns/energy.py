@@ -43,7 +43,7 @@ Two models, one entry point :func:`energy_path`:
     gauge-fixed Hessian has several zero modes besides the path (E grows like
     ``(pi - omega)^4`` along them), so several minimising branches leave the undeployed
     state.  The first step (opening ``first_step = 0.1`` rad) is therefore started from the
-    rigid-panel kinematic deployment ``tess.deploy(cos_omega)`` (numeric.kinematics: hinge
+    rigid-panel kinematic deployment ``tess.deploy(cos_omega)`` (numeric.patterns.kinematics: hinge
     gaps averaged, moved into the gauge), which selects the branch of the mechanism.  If the
     followed branch loses stability (the lowest constrained Hessian eigenvalue reaches zero,
     seen for 12 x 12 shells) the state is pushed along the softest mode and energy-descent
@@ -68,7 +68,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .precision import check_dps, result, to_ctx, working
+from numeric.input.precision import check_dps, result, to_ctx, working
 
 __all__ = [
     "SPRING_PAIRS",
@@ -1033,7 +1033,7 @@ def _cos_list(cos_omegas):
             raise ValueError(f"number of steps must be >= 1, got {cos_omegas}")
         return list(np.linspace(-1.0, 1.0, int(cos_omegas) + 1))
     if isinstance(cos_omegas, (str, bytes)):
-        raise ValueError("cos_omegas must be numbers (parse text with numeric.parse first)")
+        raise ValueError("cos_omegas must be numbers (parse text with numeric.input.parse first)")
     try:
         vals = [float(c) for c in cos_omegas]
     except (TypeError, ValueError):
@@ -1151,7 +1151,7 @@ def _multispring_path(m, cos_list, targets, dps, polish, update, configurations,
 
 
 def _single_spring_path(tess, cos_list, dps):
-    from .spring import single_spring_energy
+    from numeric.slits.spring import single_spring_energy
 
     if getattr(tess, "M", None) != 3 or getattr(tess, "N", None) != 3:
         raise ValueError("the single-spring model is defined for 3 x 3 tessellations")

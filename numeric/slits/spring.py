@@ -35,8 +35,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from .precision import check_dps, result, to_ctx, working
-from .slit import real_input_float, real_input_mp
+from numeric.input.precision import check_dps, result, to_ctx, working
+from numeric.input.numbers import real_input_float, real_input_mp
 
 __all__ = ["single_spring_energy", "spring_elongation", "alpha1_hat", "spring_state"]
 

@@ -8,7 +8,7 @@ Example (Fig. 3(a) / Fig. S6)::
 One curve per value of ``--K`` (and per ``--design`` value: patterns designed to be
 compatible at cos(omega*), Fig. S7).  Prints the curve(s), writes CSV (one row per state),
 JSON (records with the exported configurations) and a PNG plot (matplotlib Agg).
-All numbers are parsed by :mod:`numeric.parse` (safe grammar: ``pi/3``, ``1/sqrt(2)``).
+All numbers are parsed by :mod:`numeric.input.parse` (safe grammar: ``pi/3``, ``1/sqrt(2)``).
 """
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ import math
 import sys
 import time
 
-from .parse import ExpressionError, parse_list, parse_number
+from numeric.input.parse import ExpressionError, parse_list, parse_number
 
 __all__ = ["main", "build_parser", "compute_curves"]
 
@@ -54,8 +54,8 @@ def _label(curve):
 def compute_curves(M, N, side, Ks, kb, kd, steps, model="multispring", dps=None,
                    designs=None, progress=True):
     """Energy curves for the requested patterns; a list of dicts with the records."""
-    from .energy import energy_path
-    from .pattern import Tessellation
+    from numeric.patterns.energy import energy_path
+    from numeric.patterns.pattern import Tessellation
 
     cos_list = [-1.0 + 2.0 * i / steps for i in range(steps + 1)]
     jobs = []
@@ -176,7 +176,7 @@ def main(argv=None):
         print(f"sqk energy: --design values cos(omega*) must lie in (-1, 1], got {bad[0]:g}",
               file=sys.stderr)
         return 2
-    from .energy import ConvergenceError
+    from numeric.patterns.energy import ConvergenceError
 
     try:
         curves = compute_curves(args.M, args.N, side, Ks, kb, kd, args.steps, args.model,

@@ -102,144 +102,16 @@ import mpmath
 import numpy as np
 from mpmath import libmp
 
-from .precision import GUARD_DIGITS, bits, check_dps, result, to_ctx, working
+from numeric.input.numbers import (eval_exact, exact_number, real_input_float, real_input_mp,
+                                   show_number)
+from numeric.input.precision import GUARD_DIGITS, bits, check_dps, result, to_ctx, working
 
-__all__ = ["Slit", "SlitCoefficients", "exact_number", "eval_exact", "solve_increasing",
-           "real_input_float", "real_input_mp", "show_number"]
+__all__ = ["Slit", "SlitCoefficients", "solve_increasing"]
 
 #: closure a+b-c-d of float input up to this many ulps of a+b is treated as rounding
 SNAP_ULPS = 8
 _SYMPY_ZERO = mpmath.mpf("1e-40")
 _TWO = libmp.from_int(2)
-
-
-# --------------------------------------------------------------------------- exact input
-def exact_number(value, name="value"):
-    """Exact representation of a user number: ``(exact, inexact)``.
-
-    ``exact`` is a :class:`fractions.Fraction` (ints, floats, mpmath numbers, Fractions,
-    decimal strings) or a SymPy expression (pi/7, sqrt(2), strings such as ``"pi/7"``);
-    ``inexact`` is True for binary floating-point input (float, numpy float, mpf).
-    """
-    if isinstance(value, bool):
-        raise ValueError(f"{name} must be a real number, got {value!r}")
-    if isinstance(value, Fraction):
-        return value, False
-    if isinstance(value, int) or (isinstance(value, np.integer)):
-        return Fraction(int(value)), False
-    if isinstance(value, (float, np.floating)):
-        v = float(value)
-        if not math.isfinite(v):
-            raise ValueError(f"{name} must be finite, got {value!r}")
-        return Fraction(v), True
-    if hasattr(value, "_mpf_") and not hasattr(value, "is_Float"):
-        return _raw_fraction(value._mpf_, name, value), True
-    if isinstance(value, str):
-        from .parse import parse_exact
-
-        return exact_number(parse_exact(value), name)
-    try:
-        import sympy as sp
-    except ImportError:  # pragma: no cover
-        sp = None
-    if sp is not None and isinstance(value, sp.Basic):
-        if not (value.is_real and value.is_finite):
-            if value.is_real is False or value.is_finite is False:
-                raise ValueError(f"{name} must be a finite real number, got {value!r}")
-            # undecidable symbolically: decide numerically
-            val = value.evalf(30)
-            if not val.is_real:
-                raise ValueError(f"{name} must be a finite real number, got {value!r}")
-        if value.is_Rational:
-            return Fraction(int(value.p), int(value.q)), False
-        if value.is_Float:
-            return _raw_fraction(value._mpf_, name, value), True
-        if value.free_symbols:
-            raise ValueError(f"{name} must be a number, got the expression {value!r}")
-        return value, False
-    raise ValueError(f"{name} must be a real number (int, float, str, mpmath or SymPy), "
-                     f"got {type(value).__name__}")
-
-
-def _raw_fraction(raw, name, value):
-    """Exact rational value of a raw mpmath tuple (sign, man, exp, bc)."""
-    if raw in (libmp.finf, libmp.fninf, libmp.fnan):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    sign, man, exp, _bc = raw
-    man = -int(man) if sign else int(man)
-    return Fraction(man * 2 ** exp) if exp >= 0 else Fraction(man, 2 ** (-exp))
-
-
-def eval_exact(ctx, value):
-    """Evaluate an exact number (Fraction or SymPy) in the mpmath context ``ctx``."""
-    if isinstance(value, Fraction):
-        if value.denominator == 1:
-            return ctx.mpf(value.numerator)
-        return ctx.mpf(value.numerator) / value.denominator
-    return to_ctx(ctx, value)
-
-
-def show_number(v) -> str:
-    """A number as a user reads it in an error message (no ``np.float64(...)`` reprs)."""
-    if hasattr(v, "_mpf_"):
-        return mpmath.nstr(v, 12)
-    if isinstance(v, (float, np.floating)):
-        return repr(float(v))
-    if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
-        return str(int(v))
-    return repr(v)
-
-
-def _not_real(name, value, allowed):
-    if value is None or isinstance(value, (bool, np.bool_)):
-        shown = repr(value)
-    elif isinstance(value, str):
-        shown = f"the text {value!r}"
-    elif hasattr(value, "_mpf_") or isinstance(value, (int, float, np.number)) \
-            and not isinstance(value, (complex, np.complexfloating)):
-        shown = show_number(value)
-    else:
-        shown = f"{value!r} (a {type(value).__name__})"
-    return ValueError(f"{name} must be a finite real number in {allowed}, got {shown}")
-
-
-def real_input_float(x, name, allowed):
-    """``x`` as a float64 numpy array, or ValueError naming ``name`` and the ``allowed`` range.
-
-    Rejects None, bools, non-numeric strings, complex numbers and NaN/inf (never a silent NaN).
-    """
-    if type(x) is float:  # fast path of the scalar float evaluations
-        if math.isfinite(x):
-            return np.float64(x)
-        raise ValueError(f"{name} must be a finite real number in {allowed}, got {x!r}")
-    if x is None or isinstance(x, (bool, np.bool_, complex)):
-        raise _not_real(name, x, allowed)
-    try:
-        xa = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        raise _not_real(name, x, allowed) from None
-    if not np.all(np.isfinite(xa)):
-        bad = xa[~np.isfinite(xa)].ravel()[0]
-        raise ValueError(f"{name} must be a finite real number in {allowed}, "
-                         f"got {show_number(bad)}")
-    return xa
-
-
-def real_input_mp(ctx, x, name, allowed):
-    """``x`` converted to the mpmath context ``ctx`` (exact input keeps all its digits), or
-    ValueError naming ``name`` and the ``allowed`` range (None, bools, text that is not a
-    number, complex numbers, NaN/inf)."""
-    if isinstance(x, Fraction):
-        return eval_exact(ctx, x)
-    if x is None or isinstance(x, (bool, np.bool_, complex)) or hasattr(x, "_mpc_"):
-        raise _not_real(name, x, allowed)
-    try:
-        xv = to_ctx(ctx, x)
-    except (TypeError, ValueError):
-        raise _not_real(name, x, allowed) from None
-    if not hasattr(xv, "_mpf_") or not ctx.isfinite(xv):
-        raise _not_real(name, x, allowed)
-    return xv
 
 
 def _exact_add(*terms):

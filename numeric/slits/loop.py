@@ -5,7 +5,7 @@ g_i(x) = gbar_i(-x) (eq:supp-sp-gi), g = g1 o g2 o g3 o g4 acting on x = cos(bet
 x -> g4(x) = cos(beta_4) -> g3 -> cos(beta_3) -> g2 -> cos(beta_2) -> g1 -> cos(beta_1).
 
 Working variables.  With t = 1 + x, slit i maps u_i = 1 - cos(alpha_i) = 1 + cos(beta_{i+1})
-to w_i = 1 + cos(beta_i) = u_i N0_i / D_i(u_i) (see :mod:`numeric.slit`), so
+to w_i = 1 + cos(beta_i) = u_i N0_i / D_i(u_i) (see :mod:`numeric.slits.slit`), so
 
     1 + g(x) = F(t) = f1(f2(f3(f4(t)))),   g'(x) = prod f_i'(u_i),
 
@@ -33,7 +33,7 @@ delta = (c_r - x)/(1 + c_r),
   error grows like 1e-16/sqrt(delta): 2e-13 at delta = 1e-6, 2e-12 at delta = 1e-8, so
   >= 12 digits for delta >= 1e-8;
 * g'(x), g''(x): <= 2e-15 relative in the interior (g'' in the rationalised form of
-  numeric.slit: no cancellation for near-parallelograms or small K), growing like
+  numeric.slits.slit: no cancellation for near-parallelograms or small K), growing like
   2e-16/delta near c_r (1e-13 at 1e-3, 5e-10 at 1e-6): >= 12 digits for delta >= 1e-3.
 
 The mpmath path adds GUARD_DIGITS (15) and loses the same log10(1/delta) digits near c_r
@@ -63,9 +63,9 @@ from mpmath import libmp
 
 from fractions import Fraction
 
-from .precision import check_dps, result, working
-from .slit import (Slit, real_input_float, real_input_mp, show_number,
-                   solve_increasing)
+from numeric.input.precision import check_dps, result, working
+from numeric.slits.slit import Slit, solve_increasing
+from numeric.input.numbers import real_input_float, real_input_mp, show_number
 
 __all__ = ["Loop", "FloppyLoopError"]
 

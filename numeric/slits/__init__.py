@@ -1,0 +1,7 @@
+"""Layer 1 — the one-degree-of-freedom objects: one slit (:mod:`.slit`, SM Sec. II), the loop of
+a 3x3 tessellation (:mod:`.loop`, eq:sp-comp), its Moebius form (:mod:`.mobius`,
+eq:sp-para-loop), the single-spring energy (:mod:`.spring`, SM Sec. VI.A) and the independent
+3D-vector reference slit (:mod:`.reference`).
+
+May import: :mod:`numeric.input`.  New closed forms of one slit or one loop go here.
+"""
