@@ -1,12 +1,12 @@
 """The whole proof run: deterministic output (golden transcript) and the required final statuses.
 
-The transcript ``tests/golden/proofs.txt`` is ``python -m proofs --no-times`` with a first line
+The transcript ``tests/proofs/golden/proofs.txt`` is ``python -m proofs --no-times`` with a first line
 naming the SymPy and mpmath versions it was made with.  With the same versions the output must
 match it byte for byte; with other versions (whose printers may order terms differently) the
 run must at least be reproducible: a second run in a fresh process gives the same text.
 Regenerate after changing a proof with::
 
-    python -m tests.test_golden_proofs
+    python -m tests.proofs.test_golden
 """
 import json
 import subprocess
@@ -17,7 +17,7 @@ import mpmath
 import pytest
 import sympy
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = Path(__file__).resolve().parent / "golden" / "proofs.txt"
 HEADER = f"# python -m proofs --no-times (sympy {sympy.__version__}, mpmath {mpmath.__version__})\n"
 
@@ -48,8 +48,8 @@ def test_transcript_matches_golden(transcript):
         import difflib
         diff = "".join(list(difflib.unified_diff(body.splitlines(True), transcript.splitlines(True),
                                                  "golden", "now"))[:80])
-        pytest.fail("proof output differs from tests/golden/proofs.txt "
-                    "(regenerate with `python -m tests.test_golden_proofs` if intended):\n" + diff)
+        pytest.fail("proof output differs from tests/proofs/golden/proofs.txt "
+                    "(regenerate with `python -m tests.proofs.test_golden` if intended):\n" + diff)
 
 
 def test_final_steps_proved_and_chain_honest():

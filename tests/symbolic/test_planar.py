@@ -17,8 +17,8 @@ from numeric.slits.reference import reference_angles
 from sqk_symbolic import ellipse as E
 from sqk_symbolic import planar as Pl
 from tests.strategies import SHAPE_KINDS, slit_points, x_range
-from tests.test_symbolic_ellipse import _fd_second as _fd_second_spherical
-from tests.test_symbolic_ellipse import focal_ratio
+from tests.symbolic.test_ellipse import _fd_second as _fd_second_spherical
+from tests.symbolic.test_ellipse import focal_ratio
 
 
 def _x_range0(sides):
