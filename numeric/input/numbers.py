@@ -30,7 +30,7 @@ def exact_number(value, name="value"):
     decimal strings) or a SymPy expression (pi/7, sqrt(2), strings such as ``"pi/7"``);
     ``inexact`` is True for binary floating-point input (float, numpy float, mpf).
     """
-    if isinstance(value, bool):
+    if value is None or isinstance(value, (bool, np.bool_)):
         raise ValueError(f"{name} must be a real number, got {value!r}")
     if isinstance(value, Fraction):
         return value, False
@@ -44,9 +44,12 @@ def exact_number(value, name="value"):
     if hasattr(value, "_mpf_") and not hasattr(value, "is_Float"):
         return _raw_fraction(value._mpf_, name, value), True
     if isinstance(value, str):
-        from numeric.input.parse import parse_exact
+        from numeric.input.parse import ExpressionError, parse_exact
 
-        return exact_number(parse_exact(value), name)
+        try:
+            return exact_number(parse_exact(value), name)
+        except ExpressionError as exc:
+            raise ValueError(f"{name} must be a real number: {exc}") from None
     try:
         import sympy as sp
     except ImportError:  # pragma: no cover
@@ -95,8 +98,10 @@ def show_number(v) -> str:
     if isinstance(v, (float, np.floating)):
         return repr(float(v))
     if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
-        return str(int(v))
-    return repr(v)
+        text = str(int(v))
+        return text if len(text) <= 30 else f"an integer of {len(text)} digits"
+    text = repr(v)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _not_real(name, value, allowed):
@@ -112,10 +117,25 @@ def _not_real(name, value, allowed):
     return ValueError(f"{name} must be a finite real number in {allowed}, got {shown}")
 
 
+def _parsed(text, name, allowed, mode):
+    """Text through the safe grammar: a float (mode None) or an exact number ("exact")."""
+    from numeric.input.parse import ExpressionError, parse_exact, parse_number
+
+    try:
+        if mode is None:
+            return parse_number(text)
+        value = parse_exact(text)
+    except ExpressionError as exc:
+        raise ValueError(f"{name} must be a finite real number in {allowed}: {exc}") from None
+    return Fraction(int(value.p), int(value.q)) if value.is_Rational else value
+
+
 def real_input_float(x, name, allowed):
     """``x`` as a float64 numpy array, or ValueError naming ``name`` and the ``allowed`` range.
 
-    Rejects None, bools, non-numeric strings, complex numbers and NaN/inf (never a silent NaN).
+    Accepts numbers, NumPy scalars and arrays, mpmath and SymPy numbers, and text through the
+    safe grammar (``"pi/10"``).  Rejects None, bools, text that is not a number, complex
+    numbers, numbers beyond the float64 range and NaN/inf (never a silent NaN).
     """
     if type(x) is float:  # fast path of the scalar float evaluations
         if math.isfinite(x):
@@ -123,10 +143,14 @@ def real_input_float(x, name, allowed):
         raise ValueError(f"{name} must be a finite real number in {allowed}, got {x!r}")
     if x is None or isinstance(x, (bool, np.bool_, complex)):
         raise _not_real(name, x, allowed)
+    if isinstance(x, str):
+        x = _parsed(x, name, allowed, None)
     try:
         xa = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise _not_real(name, x, allowed) from None
+    if xa.dtype == object or xa.size == 0 and np.ndim(x) > 0 and not isinstance(x, np.ndarray):
+        raise _not_real(name, x, allowed)
     if not np.all(np.isfinite(xa)):
         bad = xa[~np.isfinite(xa)].ravel()[0]
         raise ValueError(f"{name} must be a finite real number in {allowed}, "
@@ -142,9 +166,17 @@ def real_input_mp(ctx, x, name, allowed):
         return eval_exact(ctx, x)
     if x is None or isinstance(x, (bool, np.bool_, complex)) or hasattr(x, "_mpc_"):
         raise _not_real(name, x, allowed)
+    if isinstance(x, str):
+        x = _parsed(x, name, allowed, "exact")
+        if isinstance(x, Fraction):
+            return eval_exact(ctx, x)
+    if isinstance(x, np.integer):
+        x = int(x)
+    elif isinstance(x, np.floating):
+        x = float(x)
     try:
         xv = to_ctx(ctx, x)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise _not_real(name, x, allowed) from None
     if not hasattr(xv, "_mpf_") or not ctx.isfinite(xv):
         raise _not_real(name, x, allowed)

@@ -11,6 +11,11 @@ arithmetic expression with Python's ``ast`` module and accepts only
 Everything else (names, attributes, subscripts, calls to other functions, lambda, ...)
 raises :class:`ExpressionError`, a ``ValueError``.
 
+Size is bounded so that no text can make the parser work for long: at most 200 characters,
+and every intermediate value must stay inside the float64 range (|v| < 1.8e308).  Exact
+parsing evaluates the expression in float64 first and rejects it at once when an
+intermediate overflows (``10**10**10``), before any exact integer is built.
+
 >>> parse_number("pi/3")
 1.0471975511965976
 >>> parse_exact("1/sqrt(2)")
@@ -48,6 +53,8 @@ def _walk(node, text, lib):
     if isinstance(node, ast.Expression):
         return _walk(node.body, text, lib)
     if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+        if type(node.value) is float and not math.isfinite(node.value):
+            raise ExpressionError(f"{text!r}: the literal is outside the float64 range")
         return lib["num"](node.value, text)
     if isinstance(node, ast.Name) and node.id in _CONSTS:
         return lib[node.id]
@@ -64,14 +71,20 @@ def _walk(node, text, lib):
         left, right = _walk(node.left, text, lib), _walk(node.right, text, lib)
         try:
             return op(left, right)
-        except (ZeroDivisionError, OverflowError, ValueError) as exc:
+        except OverflowError:
+            raise ExpressionError(f"cannot evaluate {text!r}: an intermediate value leaves the "
+                                  f"float64 range (|v| < 1.8e308)") from None
+        except (ZeroDivisionError, ValueError) as exc:
             raise ExpressionError(f"cannot evaluate {text!r}: {exc}") from None
     if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
             and node.func.id in _FUNCS and len(node.args) == 1 and not node.keywords):
         arg = _walk(node.args[0], text, lib)
         try:
             return lib[node.func.id](arg)
-        except (ValueError, OverflowError) as exc:
+        except OverflowError:
+            raise ExpressionError(f"cannot evaluate {text!r}: an intermediate value leaves the "
+                                  f"float64 range (|v| < 1.8e308)") from None
+        except ValueError as exc:
             raise ExpressionError(f"cannot evaluate {text!r}: {exc}") from None
     _fail(text)
 
@@ -88,11 +101,25 @@ def _tree(text):
         _fail(text, "syntax error")
 
 
+def _float_value(tree, text):
+    lib = {"num": lambda v, _t: float(v), "pi": math.pi, "e": math.e}
+    lib.update({f: getattr(math, f) for f in _FUNCS})
+    value = _walk(tree, text, lib)
+    if isinstance(value, complex) or not math.isfinite(value):
+        raise ExpressionError(f"{text!r} is not a finite real number")
+    return float(value)
+
+
 def parse_exact(text):
-    """Parse ``text`` into an exact SymPy number (decimal literals become Rationals)."""
+    """Parse ``text`` into an exact SymPy number (decimal literals become Rationals).
+
+    The expression is first evaluated in float64, so text whose intermediate values leave
+    the float64 range is rejected at once (no huge exact integer is ever built).
+    """
     import sympy as sp
 
     tree, text = _tree(text)
+    _float_value(tree, text)
 
     def num(v, _t):
         return sp.Integer(v) if isinstance(v, int) else sp.Rational(repr(v))
@@ -114,12 +141,7 @@ def parse_number(text, dps=None):
     """
     if dps is None:
         tree, text = _tree(text)
-        lib = {"num": lambda v, _t: float(v), "pi": math.pi, "e": math.e}
-        lib.update({f: getattr(math, f) for f in _FUNCS})
-        value = _walk(tree, text, lib)
-        if isinstance(value, complex) or not math.isfinite(value):
-            raise ExpressionError(f"{text!r} is not a finite real number")
-        return float(value)
+        return _float_value(tree, text)
     from numeric.input.precision import result, to_ctx, working
 
     exact = parse_exact(text)

@@ -32,10 +32,12 @@ import threading
 from fractions import Fraction
 
 import mpmath
+import numpy as np
 from mpmath import libmp
 
 __all__ = [
     "GUARD_DIGITS",
+    "MAX_DPS",
     "check_dps",
     "working",
     "result",
@@ -50,15 +52,34 @@ GUARD_DIGITS = 15
 _local = threading.local()
 
 
-def check_dps(dps):
-    """Validate a ``dps`` argument: ``None`` (float64) or an integer in [1, 100000]."""
+#: The largest number of digits a user may ask for; internal guard digits may go beyond it.
+MAX_DPS = 100000
+
+
+def check_dps(dps, name="dps"):
+    """Validate a user's ``dps`` argument: ``None`` (float64) or an integer in [1, MAX_DPS].
+
+    NumPy integers are integers; bools, floats, strings and everything else are rejected with a
+    ``ValueError`` naming ``name``.  Returns the value as a Python ``int`` (or None).
+    """
     if dps is None:
         return None
-    if isinstance(dps, bool) or not isinstance(dps, int):
-        raise ValueError(f"dps must be None (float64) or a positive integer, got {dps!r}")
-    if not 1 <= dps <= 100000:
-        raise ValueError(f"dps must be between 1 and 100000 digits, got {dps}")
+    if isinstance(dps, (bool, np.bool_)) or not isinstance(dps, (int, np.integer)):
+        raise ValueError(f"{name} must be None (float64) or an integer from 1 to {MAX_DPS} "
+                         f"(digits), got {dps!r}")
+    dps = int(dps)
+    if not 1 <= dps <= MAX_DPS:
+        raise ValueError(f"{name} must be between 1 and {MAX_DPS} digits, got {dps}")
     return dps
+
+
+def _check_internal(dps):
+    """Digits of an internal working context: the user's request plus guard digits."""
+    if isinstance(dps, (bool, np.bool_)) or not isinstance(dps, (int, np.integer)) \
+            or not 1 <= int(dps) <= 2 * MAX_DPS:
+        raise ValueError(f"working precision must be an integer from 1 to {2 * MAX_DPS} digits, "
+                         f"got {dps!r}")
+    return int(dps)
 
 
 def bits(dps: int) -> int:
@@ -80,7 +101,7 @@ def working(dps: int, guard: int = GUARD_DIGITS):
     Re-entrant: nested calls get their own context, so an inner evaluation at another
     precision never changes the outer one.
     """
-    check_dps(dps)
+    dps = _check_internal(dps)
     pool = _pool()
     ctx = pool.pop() if pool else mpmath.MPContext()
     ctx.prec = bits(dps + guard)
