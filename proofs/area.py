@@ -137,3 +137,14 @@ def _dome():
         return failed("ratio not near 2.0", *lines)
     return checked("numeric: one point (s = 0.465 pi, h = 1.2, r = 1), the proved closed forms "
                    "evaluated at 15 digits (the paper's value is a rounded number)", *lines)
+
+
+# The proof graph: the steps whose results each step uses (see proofs.graph).  A step's status
+# is the weakest of its own check and of every step it cites.
+for _sid, _cites in {
+    "area.angle": ["area.corners"],
+    "area.girard": ["area.angle"],
+    "area.numeric": ["area.corners", "area.girard"],
+    "area.dome": ["area.girard"],
+}.items():
+    LEMMA.cite(_sid, _cites)

@@ -7,10 +7,12 @@ proved or erratum-corrected.
 """
 from __future__ import annotations
 
-from functools import lru_cache
 
 import sympy as sp
 
+from proofs.convexity_evidence import numeric_ddg_evidence as _numeric_ddg_evidence
+from proofs.convexity_evidence import t1_eq_t2_example as _t1_eq_t2_example
+from proofs.convexity_evidence import t2_zero_example as _t2_zero_example
 from proofs.core import Lemma, checked, erratum, failed, proved
 
 LEMMA = Lemma(
@@ -37,37 +39,6 @@ def red_line(label, red):
     if nterms == 0:
         return f"  {label}: expands to 0 directly (no relation needed)"
     return f"  {label}: numerator ({nterms} terms, denominator {sp.sstr(den)}) reduces to {rem.as_expr()}"
-
-
-@lru_cache(maxsize=None)
-def _t2_zero_example():
-    """t2 at F = 0.6, th1 = 1.2, th2 = 1.2 - pi (exact) and convexity there at L = 0.7 (30 digits)."""
-    E = _E()
-    t2 = E.tf_trig()[1].subs({E.T.F: sp.Rational(3, 5), E.T.th1: sp.Rational(6, 5),
-                               E.T.th2: sp.Rational(6, 5) - sp.pi})
-    ang = E.ellipse_angles("0.6", "0.7", "1.2", sp.Rational(6, 5) - sp.pi, 1, dps=30)
-    return sp.simplify(t2), max(ang) < 3.14159
-
-
-@lru_cache(maxsize=None)
-def _t1_eq_t2_example():
-    """A convex point with t1 = t2 (so N is constant in L): root in th2 at F = 0.6, th1 = 1.2 (30 digits)."""
-    import mpmath
-    E = _E()
-    with mpmath.workdps(30):
-        g = lambda th2: (lambda t: t[0] - t[1])(E.tf_values("0.6", "0.7", "1.2", th2, 1, dps=30))
-        th2 = mpmath.findroot(g, mpmath.mpf(-2))
-        t = E.tf_values("0.6", "0.7", "1.2", th2, 1, dps=30)
-        Ns = []
-        for L in ("0.7", "1.0"):
-            E.ellipse_angles("0.6", L, "1.2", th2, 1, dps=30)     # raises if not convex
-            Ls = mpmath.mpf(L)
-            Ns.append(t[0] * mpmath.cos(Ls)**2 + t[1] * mpmath.sin(Ls)**2)
-        NF = t[0] * mpmath.cos(mpmath.mpf("0.6"))**2 + t[1] * mpmath.sin(mpmath.mpf("0.6"))**2
-        tiny = mpmath.mpf(10) ** -25
-        separates = abs(t[0] - t[1]) < tiny and all(abs(n - NF) < tiny for n in Ns)
-        return (mpmath.nstr(th2, 15), mpmath.nstr(t[0], 15), mpmath.nstr(t[1], 15),
-                [mpmath.nstr(n, 15) for n in Ns], mpmath.nstr(NF, 15), separates)
 
 
 def step_registry(lemma, statuses):
@@ -287,15 +258,26 @@ def _ddgp():
 
 # ---------------------------------------------------------------- sign steps
 
+#: the hypotheses of the lemma, declared once: 0 < F < L < pi/2, th1 in (0, pi), th2 in (-pi, 0)
+_F, _L, _TH1, _TH2 = sp.symbols("F L th1 th2", real=True)
+HYPOTHESES = [0 < _F, _F < _L, _L < sp.pi / 2, 0 < _TH1, _TH1 < sp.pi, -sp.pi < _TH2, _TH2 < 0]
+#: the prefactor of eq:supp-sp-ddgp and its factored form (sin^2 F - sin^2 L = sin(F-L) sin(F+L))
+PREFACTOR = (sp.sin(_F) ** 2 - sp.sin(_L) ** 2) / (sp.sin(_TH1) * sp.sin(_TH2))
+PREFACTOR_FACTORED = sp.sin(_F - _L) * sp.sin(_F + _L) / (sp.sin(_TH1) * sp.sin(_TH2))
+
+
 @_step("convexity.prefactor", equation="eq:supp-sp-ddgp",
        claim="(sin^2 F - sin^2 L)/(sin th1 sin th2) > 0.")
 def _prefactor():
-    lines = [
-        "0 < F < L < pi/2 and sin is increasing there: sin^2 F - sin^2 L = sin(F - L) sin(F + L) < 0.",
-        "th1 in (0, pi): sin th1 > 0; th2 in (-pi, 0): sin th2 < 0; so sin th1 sin th2 < 0.",
-        "Quotient of two negative numbers: > 0.",
-    ]
-    return proved("exact sign argument", *lines)
+    from sqk_symbolic.signs import Hypotheses, rewrite, sign
+
+    ok, lines = rewrite(PREFACTOR, PREFACTOR_FACTORED)
+    sg, trace = sign(PREFACTOR_FACTORED, Hypotheses(HYPOTHESES))
+    lines += ["hypotheses: " + ", ".join(sp.sstr(h) for h in HYPOTHESES),
+              "sign calculus (python -m proofs --facts lists the facts):", *trace]
+    if ok and sg == "positive":
+        return proved("exact identity (SymPy) + computed sign argument", *lines)
+    return failed(f"identity {'holds' if ok else 'fails'}; sign {sg or 'not decided'}", *lines)
 
 
 @_step("convexity.denominator", equation="eq:supp-sp-ddgp",
@@ -384,34 +366,13 @@ def _interpolation():
 # ---------------------------------------------------------------- conclusions
 
 def _cite(name):
-    """Status and method of a cited Sec. II derivation of :mod:`sqk_symbolic.slit` (helper A)."""
+    """Status and method of a cited Sec. II derivation of :mod:`sqk_symbolic.slit`."""
     try:
         from sqk_symbolic import slit
         der = getattr(slit, name)()
         return der.status, der.method
     except Exception as exc:  # missing module or failing derivation: the citation is not proved
         return "failed", f"unavailable ({type(exc).__name__}: {exc})"
-
-
-@lru_cache(maxsize=None)
-def _numeric_ddg_evidence():
-    """gbar'' by 50-digit finite differences of numeric.slits.reference vs kbar_g * bracket (eq:supp-sp-ddg)."""
-    import mpmath
-    from numeric.slits.reference import reference_angles, reference_gbar
-    cases = [((0.7, 0.9, 0.5, 1.1), 1, -0.2), ((0.3, 0.5, 0.6, 0.2), 1, 0.4), ((1.0, 0.4, 0.8, 0.6), 1, 0.1)]
-    worst = 0
-    with mpmath.workdps(50):
-        for sides, K, x0 in cases:
-            g = lambda x: reference_gbar(*sides, K, x, dps=90)
-            fd = mpmath.diff(g, mpmath.mpf(x0), 2, h=mpmath.mpf("1e-12"))
-            al, be, ga, de = reference_angles(*sides, K, mpmath.acos(mpmath.mpf(x0)), dps=60)
-            a, b, c, d = (mpmath.sin(mpmath.mpf(s)) for s in sides)
-            S = mpmath.sin
-            kg = S(be) * S(de) * d / (S(al)**2 * S(ga)**2 * b**2 * c)
-            br = -(a * d * S(al) * mpmath.cot(ga) + b * c * S(ga) * mpmath.cot(al)
-                   + a * b * S(be) * mpmath.cot(de) + c * d * S(de) * mpmath.cot(be))
-            worst = max(worst, abs(fd - kg * br) / abs(fd))
-    return len(cases), worst < mpmath.mpf("1e-15")
 
 
 @_step("convexity.gbar", equation="eq:supp-sp-ddg",
@@ -564,3 +525,29 @@ def _spherical():
     lines.append("Chain: ellipse parametrisation -> t^f form of the bracket -> sign of every factor -> gbar'' > 0")
     lines.append("-> g_i'' > 0, g_i' > 0 -> g'' > 0 -> at most two roots of g(x) = x.")
     return proved("every link proved or erratum-corrected", *lines)
+
+
+# The proof graph: the steps whose results each step uses (see proofs.graph).  A step's status
+# is the weakest of its own check and of every step it cites.
+for _sid, _cites in {
+    "convexity.ellipse": ["convexity.scaling"],
+    "convexity.domain": ["convexity.ellipse"],
+    "convexity.sss": ["convexity.ellipse"],
+    "convexity.ssc": ["convexity.ellipse"],
+    "convexity.id2": ["convexity.sss", "convexity.ssc", "slit.id2"],
+    "convexity.ddgp": ["slit.ddg", "convexity.sss", "convexity.ssc", "convexity.id2"],
+    "convexity.prefactor": ["convexity.ddgp", "convexity.domain"],
+    "convexity.denominator": ["convexity.ddgp", "convexity.domain", "convexity.sss"],
+    "convexity.t2": ["convexity.ddgp"],
+    "convexity.endpoint": ["convexity.ddgp"],
+    "convexity.interpolation": ["convexity.endpoint", "convexity.t2"],
+    "convexity.gbar": ["slit.ddg", "slit.kgbar", "convexity.ddgp", "convexity.domain",
+                       "convexity.prefactor", "convexity.denominator",
+                       "convexity.interpolation"],
+    "convexity.gi": ["convexity.gbar", "slit.dgi", "slit.ddgi"],
+    "convexity.composition": ["convexity.gi"],
+    "convexity.roots": ["convexity.composition", "slit.compact"],
+    "convexity.spherical": ["convexity.gbar", "convexity.gi", "convexity.composition",
+                            "convexity.roots"],
+}.items():
+    LEMMA.cite(_sid, _cites)

@@ -13,8 +13,16 @@ Statuses (the project's honesty rule):
     numeric evidence only -- the method must say how many points at what precision;
 ``erratum``
     the paper's printed form is wrong; the corrected form is proved (the lines show both);
+``argued``
+    a human argument, printed, that no machine check computes yet (not counted as proved);
 ``failed``
     anything else, including an exception inside the step.
+
+A step declares the steps whose results it uses (``cites``).  Its reported ``status`` is the
+weakest of its own check (``own_status``) and of the statuses of every step it cites, in the
+order ``failed`` < ``argued`` < ``checked`` < ``proved``; an ``erratum`` whose corrected form
+is proved counts as ``proved`` for the steps that cite it.  So a conclusion is exactly as
+strong as the weakest link under it (see :mod:`proofs.graph`).
 
 Usage in a lemma module::
 
@@ -35,9 +43,28 @@ import traceback
 from dataclasses import dataclass, field
 from typing import Callable
 
-__all__ = ["STATUSES", "Outcome", "StepRecord", "Lemma", "proved", "checked", "erratum", "failed"]
+__all__ = ["STATUSES", "STRENGTH", "Outcome", "StepRecord", "Lemma", "proved", "checked",
+           "argued", "erratum", "failed", "combine"]
 
-STATUSES = ("proved", "checked", "erratum", "failed")
+STATUSES = ("proved", "checked", "argued", "erratum", "failed")
+
+#: how much a status supports the steps that cite it (an erratum's corrected form is proved)
+STRENGTH = {"failed": 0, "argued": 1, "checked": 2, "proved": 3, "erratum": 3}
+
+
+def combine(own, cited):
+    """The status of a step whose own check gave ``own`` and whose cited steps have the
+    statuses ``cited``: the weakest of them (an erratum stays an erratum over proved citations).
+
+    >>> combine("proved", ["proved", "erratum"]), combine("proved", ["checked", "argued"])
+    ('proved', 'argued')
+    >>> combine("erratum", ["proved"]), combine("checked", ["failed"])
+    ('erratum', 'failed')
+    """
+    weakest = min((STRENGTH[c] for c in cited), default=3)
+    if weakest >= STRENGTH[own]:
+        return own
+    return next(name for name in ("failed", "argued", "checked") if STRENGTH[name] == weakest)
 
 
 @dataclass
@@ -61,6 +88,10 @@ def checked(method, *lines):
     return Outcome("checked", method, list(lines))
 
 
+def argued(method, *lines):
+    return Outcome("argued", method, list(lines))
+
+
 def erratum(method, *lines):
     return Outcome("erratum", method, list(lines))
 
@@ -81,11 +112,18 @@ class StepRecord:
     seconds: float
     lemma: str
     lines: list[str]
+    cites: list[str] = field(default_factory=list)
+    own_status: str | None = None
+
+    def __post_init__(self):
+        if self.own_status is None:
+            self.own_status = self.status
 
     def as_json(self):
         return {"id": self.id, "equation": self.equation, "claim": self.claim,
-                "method": self.method, "status": self.status,
-                "seconds": round(self.seconds, 3), "lemma": self.lemma}
+                "method": self.method, "status": self.status, "own_status": self.own_status,
+                "cites": list(self.cites), "seconds": round(self.seconds, 3),
+                "lemma": self.lemma}
 
 
 @dataclass
@@ -94,6 +132,7 @@ class _Step:
     equation: str | None
     claim: str
     func: Callable[[], Outcome]
+    cites: tuple[str, ...] = ()
 
 
 class Lemma:
@@ -105,19 +144,37 @@ class Lemma:
         self.intro = intro
         self.steps: list[_Step] = []
 
-    def step(self, step_id: str, *, equation: str | None, claim: str):
-        """Decorator registering a step; the step ids must be unique within the lemma."""
+    def step(self, step_id: str, *, equation: str | None, claim: str, cites=()):
+        """Decorator registering a step; the step ids must be unique within the lemma.
+        ``cites``: ids of the steps (of any lemma) whose results this step uses."""
         if any(s.id == step_id for s in self.steps):
             raise ValueError(f"duplicate step id {step_id!r} in lemma {self.name!r}")
+        if isinstance(cites, str):
+            raise ValueError(f"cites of {step_id!r} must be a list of step ids, not a string")
 
         def deco(func):
-            self.steps.append(_Step(step_id, equation, claim, func))
+            self.steps.append(_Step(step_id, equation, claim, func, tuple(cites)))
             return func
 
         return deco
 
-    def run(self):
-        """Run every step in order, yielding a :class:`StepRecord` as each one finishes."""
+    def cite(self, step_id: str, cites):
+        """Declare (more) citations of an already registered step."""
+        for i, s in enumerate(self.steps):
+            if s.id == step_id:
+                self.steps[i] = _Step(s.id, s.equation, s.claim, s.func,
+                                      tuple(dict.fromkeys(s.cites + tuple(cites))))
+                return
+        raise ValueError(f"no step {step_id!r} in lemma {self.name!r}")
+
+    def run(self, resolved=None):
+        """Run every step in order, yielding a :class:`StepRecord` as each one finishes.
+
+        ``resolved`` maps step ids to the records of steps already run (of this and other
+        lemmas); each record's ``status`` combines its own check with the statuses of the steps
+        it cites (:func:`combine`).  A cited step that has not run makes the step ``failed``.
+        """
+        resolved = {} if resolved is None else resolved
         for s in self.steps:
             t0 = time.perf_counter()
             try:
@@ -127,5 +184,14 @@ class Lemma:
             except Exception as exc:  # a crashing step is a failed step, reported as such
                 tb = traceback.format_exc().strip().splitlines()
                 out = failed(f"exception: {type(exc).__name__}: {exc}", *tb[-6:])
-            yield StepRecord(s.id, s.equation, s.claim, out.method, out.status,
-                             time.perf_counter() - t0, self.name, out.lines)
+            seconds = time.perf_counter() - t0
+            missing = [c for c in s.cites if c not in resolved]
+            cited = [resolved[c].status for c in s.cites if c in resolved]
+            status = "failed" if missing else combine(out.status, cited)
+            lines = list(out.lines)
+            if missing:
+                lines.append(f"cites steps that have not run: {', '.join(missing)}")
+            rec = StepRecord(s.id, s.equation, s.claim, out.method, status, seconds, self.name,
+                             lines, list(s.cites), out.status)
+            resolved[s.id] = rec
+            yield rec

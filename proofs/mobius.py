@@ -294,3 +294,20 @@ def _loop():
         return failed("exact reduction vanishes but the 3D-vector corroboration disagrees", *lines)
     return proved("exact: rational identity of the fourfold composition; numeric corroboration",
                   *lines)
+
+
+# The proof graph: the steps whose results each step uses (see proofs.graph).  A step's status
+# is the weakest of its own check and of every step it cites.
+for _sid, _cites in {
+    "mobius.symmetric": ["slit.cos1", "slit.cos2"],
+    "mobius.convex": ["mobius.symmetric", "slit.anglesum"],
+    "mobius.cosbeta": ["mobius.convex", "slit.area"],
+    "mobius.gei": ["mobius.cosbeta", "slit.gi"],
+    "mobius.gei_para": ["mobius.gei"],
+    "mobius.compose": ["mobius.gei_para"],
+    "mobius.roots": ["mobius.compose"],
+    "mobius.converse": ["mobius.roots", "slit.compact"],
+    "mobius.loop": ["mobius.symmetric", "mobius.cosbeta", "mobius.gei", "mobius.gei_para",
+                    "mobius.compose", "mobius.roots"],
+}.items():
+    LEMMA.cite(_sid, _cites)

@@ -316,3 +316,22 @@ def _planar():
     if any(s == "failed" for s in allst):
         return failed("a link failed", *lines)
     return checked("some link only checked", *lines)
+
+
+# The proof graph: the steps whose results each step uses (see proofs.graph).  A step's status
+# is the weakest of its own check and of every step it cites.
+for _sid, _cites in {
+    "planar.ellipse": ["convexity.ellipse"],
+    "planar.angles": ["planar.ellipse", "convexity.sss", "convexity.ssc"],
+    "planar.dg": ["slit.gbar_prime", "planar.angles"],
+    "planar.tfi": ["planar.ellipse", "convexity.ddgp"],
+    "planar.ddgp": ["planar.tfi", "planar.angles", "convexity.ddgp", "slit.ddg"],
+    "planar.parallelogram_iff": ["planar.ellipse"],
+    "planar.numerator": ["planar.tfi", "planar.parallelogram_iff"],
+    "planar.denominator": ["planar.tfi", "planar.angles"],
+    "planar.positive": ["planar.ddgp", "planar.numerator", "planar.denominator"],
+    "planar.parallelogram": ["planar.tfi", "planar.parallelogram_iff", "mobius.loop"],
+    "convexity.planar": ["planar.positive", "planar.parallelogram", "convexity.composition",
+                         "convexity.roots"],
+}.items():
+    LEMMA.cite(_sid, _cites)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.util
 import json
 import sys
 import textwrap
@@ -32,14 +33,14 @@ def load(name):
 
 
 def available():
-    """Lemma names whose modules exist in this installation."""
+    """Lemma names whose modules exist in this installation (in paper order)."""
     names = []
     for name, mod in LEMMAS.items():
         try:
-            importlib.util.find_spec(mod)
-        except ModuleNotFoundError:
-            continue
-        if importlib.util.find_spec(mod) is not None:
+            found = importlib.util.find_spec(mod) is not None
+        except (ImportError, ValueError):
+            found = False
+        if found:
             names.append(name)
     return names
 
@@ -54,23 +55,45 @@ def _print_step(rec, times, out):
     for line in rec.lines:
         for piece in str(line).splitlines() or [""]:
             out.write(f"      {piece}\n")
+    if rec.cites:
+        out.write(textwrap.fill(", ".join(rec.cites), 96, initial_indent="  cites : ",
+                                subsequent_indent="          ") + "\n")
     t = f"   ({rec.seconds:.2f} s)" if times else ""
-    out.write(f"  status: {rec.status.upper()}{t}\n\n")
+    own = "" if rec.own_status == rec.status else f"  (own check: {rec.own_status})"
+    out.write(f"  status: {rec.status.upper()}{own}{t}\n\n")
 
 
 def run(names, *, as_json=False, times=True, out=None):
-    """Run the named lemmas; return the list of :class:`~proofs.core.StepRecord`."""
+    """Run the named lemmas; return the list of :class:`~proofs.core.StepRecord`.
+
+    The proof graph is validated first (:func:`proofs.graph.validate`); lemmas that hold steps
+    the named ones cite are run too, silently, so every status follows from its citations."""
+    from proofs.graph import needed_lemmas, validate
+
     out = sys.stdout if out is None else out
-    records = []
-    for name in names:
+    lemmas = {}
+    for name in list(names) + [n for n in available() if n not in names]:
         lemma = load(name)
-        if not as_json:
+        lemmas.setdefault(lemma.name, lemma)
+    order = [n for n in LEMMAS if n in lemmas] + [n for n in lemmas if n not in LEMMAS]
+    lemmas = {n: lemmas[n] for n in order}
+    index = validate(list(lemmas.values()))
+    need = needed_lemmas(index, set(names))
+    records, resolved = [], {}
+    for name in lemmas:
+        if name not in need:
+            continue
+        lemma = lemmas[name]
+        shown = name in names
+        if shown and not as_json:
             title = f"Lemma {lemma.name}: {lemma.title}"
             out.write("=" * len(title) + f"\n{title}\n" + "=" * len(title) + "\n")
             if lemma.intro:
                 out.write(textwrap.fill(lemma.intro, 96) + "\n")
             out.write("\n")
-        for rec in lemma.run():
+        for rec in lemma.run(resolved):
+            if not shown:
+                continue
             records.append(rec)
             if not as_json:
                 _print_step(rec, times, out)
@@ -92,28 +115,89 @@ def _summary(records, times, out):
     for r in records:
         line = f"{r.id:<{w}}  {(r.equation or '-'):<{we}}  {r.status:<8}"
         out.write(line + (f"  {r.seconds:7.2f}" if times else "") + "\n")
-    counts = {s: sum(r.status == s for r in records) for s in ("proved", "checked", "erratum", "failed")}
+    counts = {s: sum(r.status == s for r in records)
+              for s in ("proved", "checked", "argued", "erratum", "failed")}
     total = sum(r.seconds for r in records)
     out.write(", ".join(f"{n} {s}" for s, n in counts.items())
               + (f"; total {total:.1f} s" if times else "") + "\n")
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(
-        prog="python -m proofs",
-        description="Run the SQK lemma proofs and print every derivation step with its status.")
+class _Formatter(argparse.HelpFormatter):
+    """The description wrapped, the example lines of the epilog kept as written."""
+
+    def _fill_text(self, text, width, indent):
+        if text.startswith("examples:"):
+            return "\n".join(indent + line for line in text.splitlines())
+        return super()._fill_text(text, width, indent)
+
+
+class _Parser(argparse.ArgumentParser):
+    """No abbreviated options; a usage error is one line on stderr (exit status 2)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
+
+
+def build_parser(prog="python -m proofs"):
+    """The argument parser of ``python -m proofs`` (``sqk prove``: ``prog="sqk prove"``)."""
+    parser = _Parser(
+        prog=prog, allow_abbrev=False, formatter_class=_Formatter,
+        description="Run the SQK lemma proofs and print every derivation step (claim, method, "
+                    "the lines of the derivation) with its status, then a summary table. "
+                    "Exit status 1 if a step failed.",
+        epilog=f"examples:\n  {prog} --list\n  {prog} area mobius --no-times\n"
+               f"  {prog} --json slit\n  {prog} --graph\n  {prog} convexity --graph dot > g.dot\n"
+               f"  {prog} --facts")
     parser.add_argument("lemmas", nargs="*", metavar="LEMMA",
                         help=f"lemmas to run (default: all). Known: {', '.join(LEMMAS)}")
     parser.add_argument("--json", action="store_true",
-                        help="print a JSON list with one object per step instead of the derivation")
+                        help="print a JSON list with one object per step instead of the "
+                             "derivation")
     parser.add_argument("--no-times", action="store_true",
-                        help="omit timings (deterministic output, used by the golden-transcript test)")
+                        help="omit timings (deterministic output, used by the "
+                             "golden-transcript test)")
     parser.add_argument("--list", action="store_true", help="list the lemmas and exit")
+    parser.add_argument("--graph", nargs="?", const="text", choices=("text", "dot"),
+                        default=None,
+                        help="after the run, print the proof graph instead of the derivation: "
+                             "a text tree of each conclusion and the steps it cites, or "
+                             "Graphviz DOT with each node coloured by status (--graph dot)")
+    parser.add_argument("--facts", action="store_true",
+                        help="print the table of elementary facts the sign calculus may use "
+                             "and exit")
+    return parser
+
+
+def main(argv=None, prog="python -m proofs"):
+    """``python -m proofs [LEMMA ...] [--json] [--no-times] [--list] [--graph [dot]] [--facts]``;
+    returns the exit status."""
+    parser = build_parser(prog)
     args = parser.parse_args(argv)
+    for name in args.lemmas:  # every named lemma exists, before any of them runs
+        try:
+            load(name)
+        except SystemExit as exc:
+            parser.error(str(exc))
+        except ImportError as exc:
+            parser.error(f"lemma {name!r} cannot be imported: {exc}")
     if args.list:
         for name in available():
             print(f"{name:10s} {load(name).title}")
         return 0
+    if args.facts:
+        from sqk_symbolic.signs import facts_table
+
+        print("Elementary facts of the sign calculus (sqk_symbolic.signs):")
+        print("\n".join("  " + line for line in facts_table()))
+        return 0
     names = args.lemmas or available()
-    records = run(names, as_json=args.json, times=not args.no_times)
+    if args.graph:
+        import io
+
+        from proofs.graph import dot, tree
+
+        records = run(names, as_json=True, times=False, out=io.StringIO())
+        print(dot(records) if args.graph == "dot" else tree(records))
+    else:
+        records = run(names, as_json=args.json, times=not args.no_times)
     return 1 if any(r.status == "failed" for r in records) else 0

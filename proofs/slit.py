@@ -77,3 +77,27 @@ _step("slit.planar", None,
       "K = 0: the plane forms of gbar, gbar', gbar'' used by sqk_symbolic.loop (plane cosine rules) "
       "are the K -> 0 limit of the above, consistent, and gbar' = d gbar/dx, gbar'' = d gbar'/dx",
       S.planar_check)
+
+
+# The proof graph: the steps whose results each step uses (see proofs.graph).  A step's status
+# is the weakest of its own check and of every step it cites.
+for _sid, _cites in {
+    "slit.dgamma": ["slit.cos1"],
+    "slit.ddelta": ["slit.cos2"],
+    "slit.A": ["slit.area"],
+    "slit.B": ["slit.area"],
+    "slit.anglesum": ["slit.area"],
+    "slit.dbeta0": ["slit.anglesum", "slit.dgamma", "slit.ddelta", "slit.A", "slit.B"],
+    "slit.id2": ["slit.A", "slit.B"],
+    "slit.dbeta": ["slit.dbeta0", "slit.id2"],
+    "slit.gbar": ["slit.cos1", "slit.cos2"],
+    "slit.compact": ["slit.gbar"],
+    "slit.gbar_prime": ["slit.gbar", "slit.dbeta"],
+    "slit.gi": ["slit.gbar"],
+    "slit.dgi": ["slit.gi", "slit.gbar_prime"],
+    "slit.ddg": ["slit.gbar_prime", "slit.dbeta", "slit.dgamma", "slit.ddelta"],
+    "slit.kgbar": ["slit.ddg"],
+    "slit.ddgi": ["slit.gi", "slit.ddg"],
+    "slit.planar": ["slit.gbar", "slit.gbar_prime", "slit.ddg"],
+}.items():
+    LEMMA.cite(_sid, _cites)

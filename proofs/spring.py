@@ -13,7 +13,7 @@ import mpmath
 import sympy as sp
 
 from numeric.slits import spring as NS
-from numeric.slits.reference import reference_angles, reference_gbar
+from numeric.slits.reference import reference_gbar
 from proofs.core import Lemma, checked, erratum, failed, proved
 from sqk_symbolic import spring as S
 
@@ -37,40 +37,12 @@ def _mob(pairs):
 
 
 def vector_elongation(slits, K, xv, dps=50):
-    """c_hat_1 - c_1 from a 3D-vector construction (independent of numeric/spring.py).
+    """c_hat_1 - c_1 measured on the single-spring configuration built from rigid panels in 3D
+    (:func:`numeric.slits.reference_spring.single_spring_3d`: no formula for alpha_hat_1, g_i or
+    c_hat_1 is used; each slit's closure is solved from vectors)."""
+    from numeric.slits.reference_spring import single_spring_3d
 
-    beta_4, beta_3, beta_2 are *measured* on 3D slits (numeric/reference.py) at
-    alpha_i = pi - beta_{i+1}; slit 1 is placed with F2 at the pole, X1 at arc a_1 on meridian
-    0, X2 at arc d_1 on meridian alpha_hat_1 = pi - beta_2, F1 at arc b_1 from X1 in the
-    direction making the angle beta_1 with X1F2, turned towards X2; c_hat_1 = |F1 X2|.
-    """
-    with mpmath.workdps(dps + 20):
-        xv, K = mpmath.mpf(xv), mpmath.mpf(K)
-        b1 = mpmath.acos(xv)
-        beta = b1
-        for (a, b, c, d) in (slits[3], slits[2], slits[1]):
-            beta = reference_angles(a, b, c, d, K, mpmath.pi - beta, dps=dps + 20)[1]
-        ah = mpmath.pi - beta
-        a, b, c, d = (mpmath.mpf(v) for v in slits[0])
-        r = mpmath.sqrt(K)
-        A, B, D = a * r, b * r, d * r
-        dot = lambda p, q: sum(p[i] * q[i] for i in range(3))
-        cross = lambda p, q: [p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2],
-                              p[0] * q[1] - p[1] * q[0]]
-        F2 = [0, 0, 1]
-        X1 = [mpmath.sin(A), 0, mpmath.cos(A)]
-        X2 = [mpmath.sin(D) * mpmath.cos(ah), mpmath.sin(D) * mpmath.sin(ah), mpmath.cos(D)]
-        u = [F2[i] - dot(F2, X1) * X1[i] for i in range(3)]
-        nu = mpmath.sqrt(dot(u, u))
-        u = [v / nu for v in u]
-        w = cross(X1, u)
-        if dot(w, X2) < 0:
-            w = [-v for v in w]
-        v = [mpmath.cos(b1) * u[i] + mpmath.sin(b1) * w[i] for i in range(3)]
-        F1 = [mpmath.cos(B) * X1[i] + mpmath.sin(B) * v[i] for i in range(3)]
-        cr = cross(F1, X2)
-        chat = mpmath.atan2(mpmath.sqrt(dot(cr, cr)), dot(F1, X2)) / r
-        return chat - c
+    return single_spring_3d(slits, K, xv, dps=dps)["elongation"]
 
 
 def _printed_c1hat(slit1, K, alpha_hat, beta1, dps=40):
@@ -109,8 +81,13 @@ def _alpha_hat():
     tiny = mpmath.mpf(10) ** -25
     separated = (abs(E_correct) < tiny and abs(E_printed - 2 * mpmath.mpf(d1) ** 2) < tiny
                  and abs(st["c1hat"] - printed_c2) > mpmath.mpf(10) ** -6)
+    from numeric.slits.reference_spring import separation_evidence
+
+    geo = dict(separation_evidence(dps=40, n=6, seed=0), n=6)
+    separated = separated and bool(geo["separates"])
     return (erratum if separated else failed)(
-        "exact geometric argument + exact evaluation at the compact state; numbers at 30 digits",
+        "geometric argument + exact evaluation at the compact state (30 digits) + independent 3D "
+        "construction from the panels (40 digits) that agrees with the corrected rule only",
         "Geometry (SM Fig. S5): slit C_i has hinges F2_i = X1_{i+1} (shared with C_{i+1}, where the",
         "central panel Z and panel P_i meet), X1_i, and F1_i, X2_i on the panel Q_i of side c_i.",
         "Cutting the hinge at the end of c_1 frees only Q_1; Z, P_1..P_4, Q_2..Q_4 with C_2, C_3,",
@@ -129,7 +106,15 @@ def _alpha_hat():
         f"  At x = 0.3: c_hat_1 correct {_fmt(st['c1hat'], 10)}, printed rule {_fmt(printed_c2, 10)}"
         f" (c_1 = {c1}).",
         "Corrected: cos(alpha_hat_1) = -g_2 o g_3 o g_4(cos beta_1), i.e.",
-        "alpha_hat_1 = pi - arccos[g_2 o g_3 o g_4(cos beta_1)]; used in numeric/spring.py.",
+        "alpha_hat_1 = pi - arccos[g_2 o g_3 o g_4(cos beta_1)]; used in numeric.slits.spring.",
+        "From geometry, independently (numeric.slits.reference_spring.single_spring_3d): rigid",
+        "panels placed on the sphere by rotations about their hinges, the closures of C_4, C_3, C_2",
+        "solved from 3D vectors, alpha_hat_1 measured at F2 of C_1 on the chain-placed panel;",
+        f"{geo['n']} seeded loops (K = 1 and 1/10, Moebius included), 40 digits:",
+        f"  |measured - corrected rule| <= {_fmt(geo['max_err_corrected'])},"
+        f"  |measured - printed rule| >= {_fmt(geo['min_sep_printed'])},",
+        f"  measured c_hat_1 vs numeric.slits.spring: relative {_fmt(geo['max_rel_err_c_hat'])};"
+        f" at x = -1, c_hat_1 - c_1 = {_fmt(geo['max_undeployed_err'])}.",
     )
 
 
@@ -190,8 +175,9 @@ def _c1hat():
 
 
 @LEMMA.step("spring.energy", equation="eq:cosc1hatsk",
-            claim="numeric/spring.py single_spring_energy (haversine form, any four slits) agrees "
-                  "with the printed closed form (corrected alpha_hat_1) and a 3D-vector construction")
+            claim="numeric.slits.spring.single_spring_energy (haversine form, any four slits) "
+                  "agrees with the printed closed form (corrected alpha_hat_1) and with the "
+                  "configuration built from rigid panels in 3D")
 def _energy():
     cases = [(GENERAL, 1), (GENERAL, "0.01"), (_mob(MOBIUS), 2), (_mob(MOBIUS), "1e-6")]
     xs = ["-0.9", "-0.4", "-0.1"]
@@ -214,8 +200,10 @@ def _energy():
         "50 digits; agreement required to 1e-45",
         "E_S(x) = (k_S/2)(c_1 - c_hat_1)^2 with c_hat_1 from eq:cosc1hatsk and",
         "cos(alpha_hat_1) = -g_2 o g_3 o g_4(x): an explicit function of x for any four slits.",
-        f"  max relative difference of c_hat_1 - c_1, numeric/spring vs 3D vectors: {_fmt(worst_vec)}",
-        f"  max relative difference of c_hat_1, numeric/spring vs printed arccos{{...}}: {_fmt(worst_pr)}",
+        f"  max relative difference of c_hat_1 - c_1, numeric.slits.spring vs 3D panels: "
+        f"{_fmt(worst_vec)}",
+        f"  max relative difference of c_hat_1, numeric.slits.spring vs printed arccos{{...}}: "
+        f"{_fmt(worst_pr)}",
     )
 
 
@@ -479,3 +467,21 @@ _ORDER = ["spring.alpha_hat", "spring.delta", "spring.betaL", "spring.c1hat", "s
           "spring.zeros", "spring.slopes"]
 assert sorted(_ORDER) == sorted(st.id for st in LEMMA.steps), "step order list out of date"
 LEMMA.steps.sort(key=lambda st: _ORDER.index(st.id))
+
+
+# The proof graph: the steps whose results each step uses (see proofs.graph).  A step's status
+# is the weakest of its own check and of every step it cites.
+for _sid, _cites in {
+    "spring.alpha_hat": ["slit.gi"],
+    "spring.betaL": ["spring.alpha_hat", "slit.cos1"],
+    "spring.c1hat": ["spring.alpha_hat", "spring.betaL"],
+    "spring.hatc1b1": ["spring.c1hat", "mobius.gei_para"],
+    "spring.gcosbeta1": ["mobius.loop"],
+    "spring.es": ["spring.hatc1b1", "spring.delta"],
+    "spring.supl58": ["spring.hatc1b1", "spring.gcosbeta1", "spring.es"],
+    "spring.taylor": ["spring.hatc1b1", "spring.gcosbeta1", "spring.es", "spring.supl58"],
+    "spring.energy": ["spring.alpha_hat", "spring.c1hat"],
+    "spring.zeros": ["spring.energy"],
+    "spring.slopes": ["spring.hatc1b1", "spring.gcosbeta1", "spring.es", "spring.supl58"],
+}.items():
+    LEMMA.cite(_sid, _cites)

@@ -10,6 +10,11 @@ gbar_prime(a, b, c, d, K, x)    d cos(beta) / d cos(alpha)                      
 gbar_second(a, b, c, d, K, x)   second derivative                              (eq:supp-sp-ddg)
 loop_function(slits, K, x)      g = g1 o g2 o g3 o g4                           (eq:sp-comp)
 mobius_loop(pairs, K, x)        g^e for slits with a_i = c_i, b_i = d_i         (eq:sp-para-loop)
+slit_domain(a, b, c, d, K)      feasible domain [x_lo, 1] of x = cos(alpha)
+
+Input: every argument goes through :func:`sqk_symbolic.inputs.as_exact` (SymPy values and
+symbols, Python and NumPy numbers, Fraction, mpmath; text only through the safe grammar of
+``numeric.input.parse``, never evaluated); anything else raises ValueError.
 """
 import importlib
 
@@ -19,6 +24,7 @@ _EXPORTS = {
     "gbar_second": "sqk_symbolic.loop",
     "loop_function": "sqk_symbolic.loop",
     "mobius_loop": "sqk_symbolic.mobius",
+    "slit_domain": "sqk_symbolic.loop",
 }
 
 __all__ = sorted(_EXPORTS)

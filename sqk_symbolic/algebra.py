@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from .inputs import as_expr
+
 __all__ = [
     "Algebraic",
     "Reduction",
@@ -40,7 +42,12 @@ __all__ = [
 
 
 def short(expr, limit: int = 160) -> str:
-    """Deterministic one-line text of ``expr`` (``sympy.sstr``), shortened to ``limit`` chars."""
+    """Deterministic one-line text of ``expr`` (``sympy.sstr``), shortened to ``limit`` chars.
+
+    A printer: ``expr`` may be any object (non-SymPy objects are shown with ``str``, never
+    evaluated); ``limit`` is an integer >= 40."""
+    if isinstance(limit, bool) or not isinstance(limit, int) or limit < 40:
+        raise ValueError(f"limit must be an integer >= 40 (characters), got {limit!r:.60}")
     text = sp.sstr(expr, order="lex") if isinstance(expr, sp.Basic) else str(expr)
     if len(text) > limit:
         text = text[: limit - 30] + f" ... [{len(text)} chars]"
@@ -72,6 +79,36 @@ class Algebraic:
         return "; ".join(parts)
 
 
+def _exprs(values, what):
+    """A sequence of SymPy expressions (each through :func:`sqk_symbolic.inputs.as_expr`)."""
+    if isinstance(values, (str, bytes, dict)) or not hasattr(values, "__iter__"):
+        raise ValueError(f"{what} must be a sequence of SymPy expressions, got {values!r:.60}")
+    return tuple(as_expr(v, f"an element of {what}") for v in values)
+
+
+def _symbols(values, what):
+    """A sequence of SymPy symbols (polynomial generators)."""
+    if isinstance(values, (str, bytes, dict)) or not hasattr(values, "__iter__"):
+        raise ValueError(f"{what} must be a sequence of sympy.Symbol, got {values!r:.60}")
+    out = tuple(values)
+    for v in out:
+        if not isinstance(v, sp.Symbol):
+            raise ValueError(f"{what} must be a sequence of sympy.Symbol, got {v!r:.60}")
+    return out
+
+
+def _names(names, angles):
+    if names is None:
+        return [_name_of(t) for t in angles]
+    if isinstance(names, (str, bytes)) or not hasattr(names, "__iter__"):
+        raise ValueError(f"names must be a sequence of identifiers, got {names!r:.60}")
+    names = list(names)
+    for n in names:
+        if not (isinstance(n, str) and n.isidentifier()):
+            raise ValueError(f"names must be identifiers, got {n!r:.60}")
+    return names
+
+
 def _name_of(angle) -> str:
     if isinstance(angle, sp.Symbol):
         return angle.name
@@ -92,8 +129,9 @@ def trig_to_algebraic(expr, angles, names=None, *, expand=True) -> Algebraic:
     >>> trig_to_algebraic(sp.tan(a) * sp.cos(a), [a]).expr
     s_a
     """
-    expr = sp.sympify(expr)
-    names = list(names) if names is not None else [_name_of(t) for t in angles]
+    expr = as_expr(expr, "expr")
+    angles = _exprs(angles, "angles")
+    names = _names(names, angles)
     if expand:
         expr = sp.expand_trig(expr)
     symbols, rels = {}, []
@@ -118,8 +156,9 @@ def half_angle(expr, angles, names=None) -> Algebraic:
     >>> sp.simplify(half_angle(sp.sin(a)**2 + sp.cos(a)**2, [a]).expr)
     1
     """
-    expr = sp.expand_trig(sp.sympify(expr))
-    names = list(names) if names is not None else [_name_of(t) for t in angles]
+    expr = sp.expand_trig(as_expr(expr, "expr"))
+    angles = _exprs(angles, "angles")
+    names = _names(names, angles)
     symbols = {}
     for angle, name in zip(angles, names):
         t = sp.Symbol(f"t_{name}", real=True)
@@ -143,9 +182,16 @@ def sqrt_as_variable(expr, radicand, name="w") -> Algebraic:
     >>> alg.expr, alg.relations
     (r**3 + x, (r**2 + x**2 - 1,))
     """
-    expr = sp.sympify(expr)
-    radicand = sp.sympify(radicand)
-    w = sp.Symbol(name, real=True) if isinstance(name, str) else name
+    expr = as_expr(expr, "expr")
+    radicand = as_expr(radicand, "radicand")
+    if isinstance(name, str):
+        if not name.isidentifier():
+            raise ValueError(f"name must be an identifier (the new variable), got {name!r:.60}")
+        w = sp.Symbol(name, real=True)
+    elif isinstance(name, sp.Symbol):
+        w = name
+    else:
+        raise ValueError(f"name must be an identifier or a sympy.Symbol, got {name!r:.60}")
 
     def is_root_power(e):
         return (isinstance(e, sp.Pow) and e.exp.is_Rational and e.exp.q == 2
@@ -196,7 +242,7 @@ def _leading_coprime(polys, gens):
     criterion): the relations are then already a Groebner basis."""
     lms = []
     for p in polys:
-        lm = sp.Poly(p, *gens).monoms(order="lex")[0]
+        lm = max(sp.Poly(p, *gens).monoms())          # lex order: tuples compare lexicographically
         lms.append(lm)
     for i in range(len(lms)):
         for j in range(i + 1, len(lms)):
@@ -217,16 +263,16 @@ def reduce_to_zero(expr, relations=(), gens=None, *, allow_groebner=True) -> Red
     decisive.  The denominator is returned; it must be nonzero on the domain (the caller
     states why).
     """
-    expr = sp.sympify(expr)
+    expr = as_expr(expr, "expr")
     num, den = sp.fraction(sp.together(expr))
     num = sp.expand(num)
-    relations = tuple(sp.expand(r) for r in relations)
+    relations = tuple(sp.expand(r) for r in _exprs(relations, "relations"))
     if gens is None:
         syms = set(num.free_symbols)
         for r in relations:
             syms |= r.free_symbols
         gens = sorted(syms, key=lambda s: s.name)
-    gens = tuple(gens)
+    gens = _symbols(gens, "gens")
     nterms = len(sp.Add.make_args(num))
     if num == 0:
         return Reduction(True, sp.Integer(0), 0, den, relations, gens, False)

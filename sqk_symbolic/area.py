@@ -20,15 +20,15 @@ import functools
 import sympy as sp
 
 from .algebra import reduce_to_zero
-from .mobius import as_sympy
+from .inputs import as_exact
 
 __all__ = ["square_corners", "square_area", "dome_area", "dome_ratio"]
 
 
 def _check_side(s):
-    s = as_sympy("side s", s, "(0, pi/2) on the unit sphere")
+    s = as_exact(s, "side s", "(0, pi/2) on the unit sphere")
     if not s.free_symbols:
-        if not s.is_real or not (bool(s > 0) and bool(s < sp.pi / 2)):
+        if not (bool(s > 0) and bool(s < sp.pi / 2)):
             raise ValueError(f"side s must lie in (0, pi/2) on the unit sphere, got {s}")
     return s
 
@@ -53,7 +53,7 @@ def square_area(s):
 
 def dome_area(r, h):
     """Area ``2 pi r h`` of a spherical cap of height ``h`` on a sphere of radius ``r``."""
-    r, h = as_sympy("r", r, "(0, inf)"), as_sympy("h", h, "0 < h <= 2r")
+    r, h = as_exact(r, "r", "(0, inf)"), as_exact(h, "h", "0 < h <= 2r")
     if not (r.free_symbols or h.free_symbols):
         if not (bool(r > 0) and bool(h > 0) and bool(h <= 2 * r)):
             raise ValueError(f"need r > 0 and 0 < h <= 2r, got r = {r}, h = {h}")

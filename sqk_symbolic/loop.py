@@ -16,10 +16,16 @@ a + b = c + d, lengths in (0, pi/sqrt(K)), K >= 0.  K = 0 exactly selects the pl
 ``slit.planar``); a positive K, however small, uses the spherical forms (continuous as
 K -> 0: tests compare K = 1e-30 with K = 0).
 
-Checks made when decidable (numeric arguments): K > 0; 0 < length*sqrt(K) < pi;
-a + b = c + d (exactly for exact input, to 1e-12 relative for inexact floats); for numeric x,
--1 <= x <= 1 and the void exists (cos(e sqrt K) >= cos((b + c) sqrt K), i.e. gamma <= pi).
-Symbolic arguments are assumed to satisfy these.
+Input (:mod:`sqk_symbolic.inputs`): SymPy numbers and expressions (Symbols allowed), Python
+int/float, NumPy scalars, Fraction, mpmath mpf, and text only through the safe grammar
+(``"pi/7"``); text is never evaluated.  Floats are kept as SymPy Floats (their exact binary
+value), so results are Floats.  Anything else raises ``ValueError``.
+
+Checks made when decidable (numeric arguments), like ``numeric.slits.slit.Slit``: K >= 0;
+every side > 0; a + b = c + d (exactly for exact input, to ``SNAP_ULPS`` ulps for floats);
+(a + b) sqrt(K) < pi; for numeric x, x in the feasible domain [x_lo, 1]
+(:func:`slit_domain`: -1 <= x and the void exists, cos(e sqrt K) >= cos((b + c) sqrt K),
+i.e. gamma <= pi).  Symbolic arguments are assumed to satisfy these.
 
 When every scaled length is below 1e-6 (K l^2 -> 0) the numeric results are returned
 unevaluated (:class:`GbarValue`, :class:`GbarDerivative`; exact, ``doit()`` expands them)
@@ -29,8 +35,11 @@ low requested precision; their ``evalf(n)`` is adaptive and correct.
 At the compact state x = 1 (alpha = 0, beta = pi) the closed forms are 0/0; there the
 functions use the factorised form G2 = sin A sin D (1 - x)(cos(e sqrt K) - cos(B + C))
 (valid because a + b = c + d), which makes gbar analytic at x = 1, and differentiate it
-exactly.  At x = -1 (alpha = pi) gbar' is unbounded unless a + d = b + c (then the second
-compact state beta = 0 is reached and the form is rational); likewise at gamma = pi.
+exactly.  At the other end x_lo of the domain (alpha = pi at x_lo = -1, or gamma = pi) the
+square root of the stable form vanishes and gbar', gbar'' diverge unless the slit is Moebius
+(a = c, b = d: then x = -1 is the second compact state beta = 0 and the form is rational);
+exactly there :func:`gbar_prime` returns ``-oo`` and :func:`gbar_second` ``+oo`` (the numeric
+layer returns -inf, +inf).
 
 >>> import sympy as sp
 >>> gbar(1, 2, 2, 1, 1, sp.Rational(1, 3)).evalf(20)   # reference_gbar gives the same digits
@@ -40,144 +49,30 @@ compact state beta = 0 is reached and the form is rational); likewise at gamma =
 """
 from __future__ import annotations
 
-from functools import lru_cache
-
 import mpmath
 import sympy as sp
 
 from numeric.input.precision import result, to_ctx, working
 
 from . import slit as _slit
+from .feasible import _check_x as _feasible_check_x
+from .feasible import (_MARGIN, _S, _SMALL, _TOL, _Params, _as_x, _check_closure, _exact_sign,
+                       _exact_value, _finite, _gamma_margin, _is, _outside, _params,
+                       _params_cached, _show, _sign, slit_domain)
+from .inputs import as_exact
 
-__all__ = ["gbar", "gbar_prime", "gbar_second", "loop_function", "GbarValue", "GbarDerivative"]
+__all__ = ["gbar", "gbar_prime", "gbar_second", "loop_function", "slit_domain", "GbarValue",
+           "GbarDerivative"]
 
-_TOL = sp.Float("1e-40", 50)
-_FLOAT_TOL = 1e-12
-_MARGIN = mpmath.mpf("1e-40")
-_SMALL = 1e-6
-_S = _slit.SYMBOLS
-
-
-def _finite(expr, what):
-    """sympify, rejecting nan and infinities with a ValueError (never a NaN comparison)."""
-    expr = sp.sympify(expr)
-    if expr.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
-        raise ValueError(f"{what} must be a finite real number, got {expr}")
-    return expr
-
-
-def _sign(expr, what):
-    """Sign of a real number expression (+1, -1, 0 if |value| < 1e-40), None if symbolic."""
-    expr = _finite(expr, what)
-    if not expr.is_number:
-        return None
-    v = sp.N(expr, 60)
-    re, im = v.as_real_imag()
-    if abs(im) > _TOL * (1 + abs(re)):
-        raise ValueError(f"{what} must be real, got {expr}")
-    if abs(re) < _TOL:
-        return 0
-    return 1 if re > 0 else -1
-
-
-def _has_float(*vals):
-    return any(v.has(sp.Float) for v in vals)
-
-
-def _params(a, b, c, d, K):
-    return _params_cached(*(sp.sympify(v) for v in (a, b, c, d, K)))
-
-
-@lru_cache(maxsize=256)
-def _params_cached(a, b, c, d, K):
-    return _Params(a, b, c, d, K)
-
-
-class _Params:
-    """Validated parameters of one slit and their trigonometric values."""
-
-    def __init__(self, a, b, c, d, K):
-        s = _exact_sign(K, "K")          # exact for Rational/Float: K = 10**-50 is a sphere
-        if s is not None and s < 0:
-            raise ValueError(f"K must be >= 0 (sphere K > 0, plane K = 0), got K = {K}")
-        self.planar = K.is_number and K == 0
-        if s == 0 and not self.planar:
-            raise ValueError(f"K = {K} is too close to 0 to decide between plane and sphere; "
-                             "pass K = 0 exactly for the plane")
-        rk = sp.sqrt(K)
-        for name, v in zip("abcd", (a, b, c, d)):
-            if _exact_sign(v, name) not in (None, 1):
-                raise ValueError(f"side length {name} must be > 0, got {v}")
-            if not self.planar and _sign(sp.pi - v * rk, name) not in (None, 1):
-                raise ValueError(f"side length {name} must be < pi/sqrt(K), got {name} = {v}, K = {K}")
-        gap = a + b - c - d       # no simplify: a numeric gap is decided by evaluation below
-        if gap.is_number and gap != 0:
-            inexact = _has_float(a, b, c, d)
-            tol = _FLOAT_TOL * sp.N(abs(a + b) + 1, 20) if inexact else _TOL
-            if (gap.is_Rational and not inexact) or abs(sp.N(gap, 60)) > tol:
-                raise ValueError(f"slit sides must satisfy a + b = c + d, got a + b - c - d = {sp.N(gap, 15)}")
-        self.lengths = (a, b, c, d)
-        self.K = K
-        self.numeric = all(v.is_number for v in (a, b, c, d, K))
-        A, B, C, D = (v * rk for v in (a, b, c, d))
-        self.scaled = (a, b, c, d) if self.planar else (A, B, C, D)
-        self.trig = {_S["cA"]: sp.cos(A), _S["sA"]: sp.sin(A), _S["cB"]: sp.cos(B), _S["sB"]: sp.sin(B),
-                     _S["cC"]: sp.cos(C), _S["sC"]: sp.sin(C), _S["cD"]: sp.cos(D), _S["sD"]: sp.sin(D)}
-        # all scaled lengths tiny (K l^2 -> 0): SymPy's evalf of the explicit radical forms
-        # loses every digit to cancellation at low requested precision (A ~ 1e-14 already
-        # wrong at evalf(5)), so such values are returned unevaluated with adaptive evalf
-        self.small = bool(self.numeric and not self.planar
-                          and max(abs(sp.N(v, 20)) for v in (A, B, C, D)) < _SMALL)
-        self.a_eq_d = _sign(a - d, "a - d") == 0 if (a - d).is_number else False
-        self.a_d_eq_b_c = (_sign(a + d - b - c, "a + d - b - c") == 0) if (a + d - b - c).is_number else False
-
-    def ce(self, x):
-        t = self.trig
-        return t[_S["cA"]] * t[_S["cD"]] + t[_S["sA"]] * t[_S["sD"]] * x
-
-    def cos_BC(self):
-        t = self.trig
-        return t[_S["cB"]] * t[_S["cC"]] - t[_S["sB"]] * t[_S["sC"]]
-
-
-def _gamma_margin(P, x, dps=50):
-    """(ce - cos(B + C)) / (2 s_B s_C) = 1 - s_A s_D (1 - x)/(2 s_B s_C), without cancellation:
-    < 0 means no void (gamma > pi), 0 means gamma = pi (a + b = c + d used)."""
-    with working(dps) as ctx:
-        xv = to_ctx(ctx, x)
-        A, B, C, D = (to_ctx(ctx, v) for v in P.scaled)
-        if P.planar:      # ((b + c)^2 - e^2)/(4 b c) = 1 - a d (1 - x)/(2 b c)
-            return result(1 - A * D * (1 - xv) / (2 * B * C), dps)
-        val = 1 - ctx.sin(A) * ctx.sin(D) * (1 - xv) / (2 * ctx.sin(B) * ctx.sin(C))
-        return result(val, dps)
-
-
-def _exact_sign(v, what="x"):
-    """Sign of a Rational/Float exactly, else via :func:`_sign`."""
-    v = _finite(v, what)
-    if v.is_Rational or v.is_Float:
-        return int(bool(v > 0)) - int(bool(v < 0))
-    return _sign(v, what)
+#: names kept importable from this module (defined in sqk_symbolic.feasible)
+_REEXPORTED = (_MARGIN, _SMALL, _TOL, _Params, _check_closure, _exact_value, _finite, _outside,
+               _params_cached, _sign)
 
 
 def _check_x(P, x):
-    """Domain of a numeric x = cos(alpha); returns the sympified x."""
-    x = sp.sympify(x)
-    if not x.is_number:
-        return x
-    xv = sp.N(x, 50) if x.has(GbarValue) else x
-    if _exact_sign(xv - 1) == 1 or _exact_sign(xv + 1) == -1:
-        raise ValueError(f"x = cos(alpha) must lie in [-1, 1], got {sp.N(x, 20)}")
-    if P.numeric and _gamma_margin(P, xv) < -_MARGIN:
-        raise ValueError(
-            f"no convex void at x = cos(alpha) = {sp.N(x, 15)}: the diagonal X1X2 would be longer "
-            f"than b + c (gamma > pi); the feasible range is cos(e sqrt K) >= cos((b + c) sqrt K)")
-    return x
-
-
-def _is(x, value):
-    """x is exactly the number ``value`` (structurally; no simplification of large trees)."""
-    return x.is_number and x == value
+    """Domain of a numeric x (:func:`sqk_symbolic.feasible._check_x`); x built from
+    :class:`GbarValue` objects is compared through its 50-digit value."""
+    return _feasible_check_x(P, x, evaluate=x.is_number and x.has(GbarValue))
 
 
 def _template(name, P, x):
@@ -227,6 +122,10 @@ def _regular_planar(P, t, end):
     return (n - 4 * a**2 * d**2 * (1 - t**2)) / (4 * a * b * e2)
 
 
+#: signed limits of gbar', gbar'' at the root end of the domain (q = 0: alpha or gamma = pi)
+_DIVERGENT = {1: -sp.oo, 2: sp.oo}
+
+
 def _endpoint(P, x, order):
     """Exact value of the order-th derivative at x = +-1, or None if x is not an endpoint."""
     if not x.is_number:
@@ -238,20 +137,49 @@ def _endpoint(P, x, order):
             if end == -1 and not P.a_d_eq_b_c:
                 if order == 0:
                     return None                         # the template is regular here
+                if P.numeric:
+                    return _DIVERGENT[order]            # alpha = pi is the root end (x_lo = -1)
                 raise ValueError("gbar' and gbar'' are unbounded at x = cos(alpha) = -1 (alpha = pi) "
-                                 "unless a + d = b + c")
+                                 "unless a + d = b + c; with symbolic sides the sign cannot be decided")
             t = sp.Dummy("t")
             expr = _regular(P, t, end)
             return sp.diff(expr, t, order).subs(t, end)
     return None
 
 
-def _check_gamma(P, x):
-    if x.is_number and P.numeric:
-        xv = sp.N(x, 50) if x.has(GbarValue) else x
-        if abs(_gamma_margin(P, xv)) <= _MARGIN:
-            raise ValueError(f"gbar' and gbar'' are unbounded at x = {sp.N(x, 15)} where gamma = pi "
-                             "(end of the feasible range)")
+def _at_gamma_pi(P, x):
+    """True when the numeric x is exactly the root end x_lo = 1 - 2m/p (gamma = pi) of a
+    non-Moebius slit; False when it is decidably another point.  Within 1e-40 of x_lo the
+    point must be exactly x_lo (decided by SymPy's simplification, else at 400 digits)."""
+    if not (x.is_number and P.numeric) or P.a_d_eq_b_c:
+        return False
+    xv = sp.N(x, 50) if x.has(GbarValue) else x
+    if abs(_gamma_margin(P, xv)) > _MARGIN:
+        return False
+    if x.has(GbarValue):
+        raise ValueError(f"x = cos(alpha) = {_show(xv)} is within 1e-40 of the end x_lo = "
+                         f"{_show(P.x_lo)} of the feasible domain of the slit {P.describe()}, where "
+                         "gbar' and gbar'' diverge; pass x exactly (slit_domain gives x_lo)")
+    p, m = P.p_m()
+    diff = x - (1 - 2 * m / p)
+    if diff == 0 or sp.simplify(diff) == 0:
+        return True
+    if abs(_gamma_margin(P, x, dps=400)) > mpmath.mpf(10) ** -380:
+        return False                                  # a genuine (tiny but nonzero) distance
+    raise ValueError(f"cannot decide whether x = cos(alpha) = {_show(x)} is the end x_lo = "
+                     f"{_show(P.x_lo)} of the feasible domain of the slit {P.describe()} (equal to "
+                     "380 digits but not provably), where gbar' and gbar'' diverge; pass x exactly "
+                     "as slit_domain gives it, or a point farther from the end")
+
+
+def _basic_args(args, names):
+    """Constructor arguments of the unevaluated functions: SymPy objects as they are (the
+    library builds them from validated values), anything else through the input rule --
+    never SymPy's own conversion, which would evaluate text."""
+    if len(args) != len(names):
+        raise ValueError(f"expected {len(names)} arguments ({', '.join(names)}), got {len(args)}")
+    return [v if isinstance(v, sp.Basic) else as_exact(v, n, "numbers (see gbar)")
+            for v, n in zip(args, names)]
 
 
 class GbarValue(sp.Function):
@@ -266,6 +194,9 @@ class GbarValue(sp.Function):
     """
 
     nargs = 6
+
+    def __new__(cls, *args, **options):
+        return super().__new__(cls, *_basic_args(args, ("a", "b", "c", "d", "K", "x")), **options)
 
     @classmethod
     def eval(cls, *args):
@@ -350,6 +281,7 @@ def gbar(a, b, c, d, K, x):
     gbar(x) = [(c_C - c_B ce)(c_D - c_A ce) - s_A s_D sqrt(1 - x^2) sqrt(G2)] / (s_A s_B (1 - ce^2)),
     ce = c_A c_D + s_A s_D x,  G2 = 1 - c_B^2 - c_C^2 - ce^2 + 2 c_B c_C ce,
     with c_A = cos(a sqrt K), s_A = sin(a sqrt K), ...  gbar(1) = -1 exactly (undeployed state).
+    Domain: x in [x_lo, 1] (:func:`slit_domain`); gbar is finite on the whole closed domain.
     For a numeric x that is itself a large expression a :class:`GbarValue` is returned
     (same value, linear-time ``evalf``).
 
@@ -357,19 +289,20 @@ def gbar(a, b, c, d, K, x):
     >>> round(float(gbar(1, 2, 2, 1, sp.Rational(1, 4), 0)), 12)   # reference_gbar: same digits
     -0.578604148143
     """
-    return _closed_form("gbar", 0, a, b, c, d, K, x)
-
-
-def _closed_form(name, order, a, b, c, d, K, x):
-    """Validate, then the exact endpoint limit, a :class:`GbarValue` (gbar of a large x) or
-    the template ``name`` (derivative ``order`` of gbar) at x."""
     P = _params(a, b, c, d, K)
+    return _closed_form("gbar", 0, P, _as_x(x))
+
+
+def _closed_form(name, order, P, x):
+    """Validate x, then the exact endpoint limit, a :class:`GbarValue` (gbar of a large x)
+    or the template ``name`` (derivative ``order`` of gbar) at x."""
     x = _check_x(P, x)
     end = _endpoint(P, x, order)
     if end is not None:
         return end
     if order:
-        _check_gamma(P, x)
+        if _at_gamma_pi(P, x):
+            return _DIVERGENT[order]
         if P.small and x.is_number:
             return GbarDerivative(order, *P.lengths, P.K, x)
     elif _large(x) or (P.small and x.is_number):
@@ -387,6 +320,12 @@ class GbarDerivative(sp.Function):
     """
 
     nargs = 7
+
+    def __new__(cls, *args, **options):
+        args = _basic_args(args, ("order", "a", "b", "c", "d", "K", "x"))
+        if args[0] not in (1, 2):
+            raise ValueError(f"order must be 1 (gbar') or 2 (gbar''), got {args[0]}")
+        return super().__new__(cls, *args, **options)
 
     @classmethod
     def eval(cls, *args):
@@ -421,17 +360,51 @@ def gbar_prime(a, b, c, d, K, x):
     (eq:supp-sp-dg), with the sines written through x (step slit.dbeta).  Negative inside the
     feasible range; exact limit at the compact state x = 1.
 
+    At the other end x_lo of the domain (:func:`slit_domain`) of a slit that is not Moebius
+    (not a = c, b = d) the square root sqrt(q) of the stable form vanishes (alpha = pi at
+    x_lo = -1, or gamma = pi) and gbar' diverges: ``-sympy.oo`` is returned when x is
+    exactly that point, like ``numeric.slits.slit.Slit.gbar_prime`` returns -inf there.
+    Moebius slits are regular at x = -1 (exact limit).
+
     >>> import sympy as sp
     >>> round(float(gbar_prime(1, 2, 2, 1, sp.Rational(1, 4), 0)), 12)   # mpmath.diff of the reference
     -0.513932099663
+    >>> gbar_prime(2, 1, 1, 2, 0, "1/2")      # x_lo = 1 - 2bc/(ad) = 1/2: gamma = pi
+    -oo
     """
-    return _closed_form("gbar_prime", 1, a, b, c, d, K, x)
+    P = _params(a, b, c, d, K)
+    return _closed_form("gbar_prime", 1, P, _as_x(x))
 
 
 def gbar_second(a, b, c, d, K, x):
     """d^2 cos(beta)/d cos(alpha)^2 = kbar_g * [bracket] (eq:supp-sp-ddg, eq:kgbar), the
-    sines and cosines of beta, gamma, delta written through x; exact limit at x = 1."""
-    return _closed_form("gbar_second", 2, a, b, c, d, K, x)
+    sines and cosines of beta, gamma, delta written through x; exact limit at x = 1.
+
+    ``+sympy.oo`` exactly at the root end x_lo of the domain of a non-Moebius slit (where
+    gbar' is -oo; see :func:`gbar_prime`), as ``numeric.slits.slit.Slit.gbar_second``
+    returns +inf there.
+
+    >>> gbar_second(2, 1, 1, 2, 0, "1/2")
+    oo
+    """
+    P = _params(a, b, c, d, K)
+    return _closed_form("gbar_second", 2, P, _as_x(x))
+
+
+def _slit_tuples(slits):
+    if isinstance(slits, (str, bytes, dict)) or not hasattr(slits, "__iter__"):
+        raise ValueError(f"slits must be a sequence of (a, b, c, d) tuples, got {slits!r:.60}")
+    out = []
+    for sl in slits:
+        if isinstance(sl, (str, bytes, dict)) or not hasattr(sl, "__iter__"):
+            raise ValueError(f"each slit is a tuple (a, b, c, d), got {sl!r:.60}")
+        sl = tuple(sl)
+        if len(sl) != 4:
+            raise ValueError(f"each slit is a tuple (a, b, c, d), got {sl!r:.60}")
+        out.append(sl)
+    if not out:
+        raise ValueError("loop_function needs at least one slit (four for a 3x3 tessellation)")
+    return out
 
 
 def loop_function(slits, K, x):
@@ -439,8 +412,12 @@ def loop_function(slits, K, x):
 
     ``slits`` is a sequence of four (a, b, c, d) tuples (slits C_1..C_4 of a 3x3
     tessellation; any nonempty sequence is accepted), g_i(y) = gbar(-y; a_i, b_i, c_i, d_i, K),
-    applied as x -> g4(x) -> g3 -> g2 -> g1.  Raises ``ValueError`` when an intermediate angle
-    leaves the feasible range.  g(-1) = -1 exactly.
+    applied as x -> g4(x) -> g3 -> g2 -> g1.  g(-1) = -1 exactly.
+
+    Domain: the loop domain [-1, c_r] of x (``numeric.slits.loop.Loop.domain``), decided
+    for numeric input by evaluating the chain: x must lie in [-1, 1] and every intermediate
+    -y in the feasible domain of the next slit (:func:`slit_domain`); otherwise
+    ``ValueError`` naming the slit.  Every slit is validated like :func:`gbar`.
 
     For numeric x the result is a nest of :class:`GbarValue` objects (exact and unevaluated;
     ``evalf(n)`` costs time linear in the number of slits, ``doit()`` expands the radicals);
@@ -451,22 +428,18 @@ def loop_function(slits, K, x):
     >>> loop_function(s, sp.Rational(1, 4), -1)
     -1
     """
-    slits = list(slits)
-    if not slits:
-        raise ValueError("loop_function needs at least one slit (four for a 3x3 tessellation)")
-    y = sp.sympify(x)
-    for k, sl in enumerate(reversed(slits)):
+    slits = _slit_tuples(slits)
+    params = [_params(*sl, K) for sl in slits]          # every slit and K validated first
+    y = as_exact(x, "x = cos(beta_1)", "the loop domain [-1, c_r] (c_r <= 1)")
+    if y.is_number and (_exact_sign(y - 1) == 1 or _exact_sign(y + 1) == -1):
+        raise ValueError(f"x = cos(beta_1) must lie in the loop domain [-1, c_r] (c_r <= 1), "
+                         f"got {_show(y)}")
+    for k, P in enumerate(reversed(params)):
         try:
-            sl = tuple(sl)
-        except TypeError:
-            raise ValueError(f"each slit is a tuple (a, b, c, d), got {sl!r}") from None
-        if len(sl) != 4:
-            raise ValueError(f"each slit is a tuple (a, b, c, d), got {sl!r}")
-        try:
-            z = gbar(*sl, K, -y)
+            z = _closed_form("gbar", 0, P, -y)
             if y.is_number and z.is_number and not z.is_Rational and not isinstance(z, GbarValue):
                 # keep the composition unevaluated so evalf stays linear in the depth
-                z = GbarValue(*_params(*sl, K).lengths, sp.sympify(K), -y)
+                z = GbarValue(*P.lengths, P.K, -y)
         except ValueError as exc:
             raise ValueError(f"slit C_{len(slits) - k}: {exc}") from None
         y = z

@@ -30,6 +30,7 @@ import functools
 import sympy as sp
 
 from .algebra import reduce_to_zero
+from .inputs import as_exact
 
 __all__ = [
     "mobius_PQ",
@@ -47,39 +48,30 @@ a, b, K = sp.symbols("a b K", positive=True)
 # ----------------------------------------------------------------------------------------
 
 def as_sympy(name, v, allowed):
-    """A user value as a SymPy object: numbers, SymPy expressions and symbols as they are,
-    text only through the safe grammar of :func:`numeric.parse.parse_exact` (never
-    ``sympify``).  None, bools, NaN, infinities and non-numeric text raise ValueError naming
-    ``name`` and the ``allowed`` range."""
-    if isinstance(v, str):
-        from numeric.input.parse import parse_exact
+    """A user value as a SymPy object (:func:`sqk_symbolic.inputs.as_exact`): numbers, SymPy
+    expressions and symbols as they are, text only through the safe grammar of
+    :func:`numeric.input.parse.parse_exact` (never evaluated).  None, bools, NaN, infinities,
+    complex numbers, other objects and non-numeric text raise ValueError naming ``name`` and
+    the ``allowed`` range."""
+    return as_exact(v, name, allowed)
 
-        try:
-            v = parse_exact(v)
-        except ValueError as exc:
-            raise ValueError(f"{name} must be a real number in {allowed}, got the text "
-                             f"{v!r} ({exc})") from None
-    if v is None or isinstance(v, bool):
-        raise ValueError(f"{name} must be a real number in {allowed}, got {v!r}")
-    try:
-        v = sp.sympify(v, strict=True)
-    except sp.SympifyError:
-        raise ValueError(f"{name} must be a real number in {allowed}, got {v!r} "
-                         f"(a {type(v).__name__})") from None
-    if not isinstance(v, sp.Basic) or v.has(sp.nan, sp.oo, -sp.oo, sp.zoo):
-        raise ValueError(f"{name} must be a finite real number in {allowed}, got {v}")
-    return v
+
+def _sign30(v):
+    """Sign of a real number expression, decided at 30 digits (0 if |v| < 1e-25)."""
+    val = v.evalf(30)
+    if abs(val) < sp.Float(10, 30) ** -25:
+        return 0
+    return 1 if val > 0 else -1
 
 
 def _check_number(name, v, *, positive):
     v = as_sympy(name, v, "(0, pi/sqrt(K))" if positive else "[0, inf)")
     if v.free_symbols:
         return v
-    if not v.is_real:
-        raise ValueError(f"{name} must be a real number, got {v}")
-    if positive and not v.is_positive:
+    sign = 1 if v.is_positive else (0 if v.is_zero else (-1 if v.is_negative else _sign30(v)))
+    if positive and sign != 1:
         raise ValueError(f"{name} must be > 0, got {v}")
-    if not positive and v.is_negative:
+    if not positive and sign < 0:
         raise ValueError(f"{name} must be >= 0, got {v}")
     return v
 
@@ -94,14 +86,15 @@ def _check_pair(i, pair, Kv):
     if not (av.free_symbols or bv.free_symbols or Kv.free_symbols) and Kv != 0:
         # the whole slit F2 F1 is a minor arc: (a + b) sqrt(K) < pi (then P > 0)
         if not bool(((av + bv) * sp.sqrt(Kv) - sp.pi).evalf(30) < 0):
-            raise ValueError(f"slit {i}: need (a + b) sqrt(K) < pi, got a + b = {av + bv}, K = {Kv}")
+            raise ValueError(f"slit {i}: a + b must be < pi/sqrt(K) = {sp.N(sp.pi / sp.sqrt(Kv), 8)}, "
+                             f"got a + b = {av + bv}, K = {Kv} (then P = cos^2((a+b) sqrt(K)/2) > 0)")
     return av, bv
 
 
 def _check_x(xv):
     xv = as_sympy("x = cos(beta)", xv, "[-1, 1]")
     if not xv.free_symbols:
-        if not xv.is_real or not bool(sp.Abs(xv).evalf(30) <= 1):
+        if not bool(sp.Abs(xv).evalf(30) <= 1):
             raise ValueError(f"x = cos(beta) must lie in [-1, 1], got {xv}")
     return xv
 
@@ -115,7 +108,12 @@ def mobius_PQ(av, bv, Kv):
 
 
 def mobius_matrix(P, Q):
-    """The 2x2 matrix of ``x -> ((P+Q)x + (P-Q)) / ((P+Q) + (P-Q)x)``."""
+    """The 2x2 matrix of ``x -> ((P+Q)x + (P-Q)) / ((P+Q) + (P-Q)x)`` (eq:sp-ge-para).
+
+    ``P``, ``Q``: real numbers or SymPy expressions (symbols allowed), converted by
+    :func:`sqk_symbolic.inputs.as_exact`."""
+    P = as_exact(P, "P", "real numbers or expressions (P = cos^2((a+b) sqrt(K)/2) > 0)")
+    Q = as_exact(Q, "Q", "real numbers or expressions (Q = cos^2((a-b) sqrt(K)/2) > 0)")
     return sp.Matrix([[P + Q, P - Q], [P - Q, P + Q]])
 
 

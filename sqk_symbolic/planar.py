@@ -20,10 +20,11 @@ from types import SimpleNamespace
 
 import sympy as sp
 
-from sqk_symbolic.slit import ddg_bracket, ddg_bracket_cleared
-from numeric.input.precision import working
+from numeric.input.precision import check_dps, working
 
-from . import ellipse as E
+from . import ellipse_coords as E
+from .inputs import mp_reals, numeric_result
+from .void import ddg_bracket, ddg_bracket_cleared
 
 __all__ = [
     "P", "PRULES", "PGENS", "planar_tf_printed", "planar_tf_derived", "limit_tf",
@@ -263,7 +264,7 @@ def _geom(ctx, f, l, th1, th2):
 
 
 def _inputs(ctx, f, l, th1, th2):
-    vals = E._reals(ctx, (("f", f, "(0, l)"), ("l", l, "(f, inf)"), ("theta1", th1, "(0, pi)"),
+    vals = mp_reals(ctx, (("f", f, "(0, l)"), ("l", l, "(f, inf)"), ("theta1", th1, "(0, pi)"),
                           ("theta2", th2, "(-pi, 0)")))
     _check(ctx, *vals)
     ctx.prec += int(3.33 * (10 + max(0, int(-2 * ctx.log10(min(vals[0] / vals[1], 1 - vals[0] / vals[1]))))))
@@ -272,18 +273,18 @@ def _inputs(ctx, f, l, th1, th2):
 
 def planar_vertices(f, l, theta1, theta2, dps=None):
     """(F1, F2, X1, X2) of the planar ellipse (2-tuples)."""
-    with working(30 if dps is None else dps) as ctx:
+    with working(30 if check_dps(dps) is None else dps) as ctx:
         pts, _, _ = _geom(ctx, *_inputs(ctx, f, l, theta1, theta2))
         out = [pts[n] for n in ("F1", "F2", "X1", "X2")]
-    return E._ret(out, dps)
+    return numeric_result(out, dps)
 
 
 def planar_angles(f, l, theta1, theta2, dps=None):
     """(alpha, beta, gamma, delta) of the planar void on the ellipse; ValueError if not convex."""
-    with working(30 if dps is None else dps) as ctx:
+    with working(30 if check_dps(dps) is None else dps) as ctx:
         _, pq, _ = _geom(ctx, *_inputs(ctx, f, l, theta1, theta2))
         out = [ctx.atan2(*pq[n]) for n in ("alpha", "beta", "gamma", "delta")]
-    return E._ret(out, dps)
+    return numeric_result(out, dps)
 
 
 def _ptf(ctx, f, th1, th2):
@@ -294,10 +295,10 @@ def _ptf(ctx, f, th1, th2):
 
 def planar_tf_values(f, l, theta1, theta2, dps=None):
     """(t~1, t~2, t~3, t~4) of eq:supp-pl-tfi."""
-    with working(30 if dps is None else dps) as ctx:
+    with working(30 if check_dps(dps) is None else dps) as ctx:
         f, l, a1, a2 = _inputs(ctx, f, l, theta1, theta2)
         out = list(_ptf(ctx, f, a1, a2))
-    return E._ret(out, dps)
+    return numeric_result(out, dps)
 
 
 def planar_gbar_second_tf(f, l, theta1, theta2, dps=None):
@@ -305,7 +306,7 @@ def planar_gbar_second_tf(f, l, theta1, theta2, dps=None):
     k~_g (f^2 - l^2)/(sin th1 sin th2) (t~1 + t~2 l^2)/(t~3 + t~4 l^2),
     k~_g = d sin(beta) sin(delta) / (b^2 c sin^2(alpha) sin^2(gamma)).
     Zero for parallelograms (th1 - th2 = pi)."""
-    with working(30 if dps is None else dps) as ctx:
+    with working(30 if check_dps(dps) is None else dps) as ctx:
         f, l, a1, a2 = _inputs(ctx, f, l, theta1, theta2)
         pts, pq, sd = _geom(ctx, f, l, a1, a2)
         ang = {k: ctx.atan2(*v) for k, v in pq.items()}
@@ -313,4 +314,4 @@ def planar_gbar_second_tf(f, l, theta1, theta2, dps=None):
               / (sd["b"]**2 * sd["c"] * ctx.sin(ang["alpha"])**2 * ctx.sin(ang["gamma"])**2))
         t1, t2, t3, t4 = _ptf(ctx, f, a1, a2)
         val = kg * (-(l - f) * (l + f)) / (ctx.sin(a1) * ctx.sin(a2)) * (t1 + t2 * l**2) / (t3 + t4 * l**2)
-    return E._ret(val, dps)
+    return numeric_result(val, dps)

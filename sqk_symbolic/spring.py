@@ -24,6 +24,7 @@ import functools
 import sympy as sp
 
 from .algebra import reduce_to_zero
+from .inputs import as_exact, as_expr, check_term
 
 __all__ = ["derive_c1hat", "derive_betaL", "derive_series", "c1hat_closed_form",
            "series_symbols", "c1_hat", "spring_energy"]
@@ -37,7 +38,13 @@ TRIG = (ca_**2 + sa_**2 - 1, cb_**2 + sb_**2 - 1, cd_**2 + sd_**2 - 1,
 
 
 def c1hat_closed_form(c_a, s_a, c_b, s_b, c_d, s_d, c_ah, s_ah, c_be, s_be):
-    """The right-hand side of eq:cosc1hatsk (cos(c_hat_1 sqrt K)) as printed."""
+    """The right-hand side of eq:cosc1hatsk (cos(c_hat_1 sqrt K)) as printed.
+
+    The ten arguments are numbers, SymPy expressions or truncated series (they are only
+    added and multiplied); text, None, bools and complex numbers raise ValueError."""
+    for name, v in zip(("c_a", "s_a", "c_b", "s_b", "c_d", "s_d", "c_ah", "s_ah", "c_be", "s_be"),
+                       (c_a, s_a, c_b, s_b, c_d, s_d, c_ah, s_ah, c_be, s_be)):
+        check_term(v, name, "real numbers, SymPy expressions or truncated series", (_Ser,))
     return (s_b * s_d * (s_ah * s_be - c_ah * c_be * c_a)
             + s_a * s_b * c_d * c_be
             + c_b * (c_ah * s_a * s_d + c_a * c_d))
@@ -53,15 +60,17 @@ def c1_hat(slits, K, x):
     input builds a large nested expression (~15000 operations for four general slits); for
     numbers pass SymPy Floats of the wanted precision, or use :mod:`numeric.slits.spring`.
     """
-    from .loop import gbar
+    from .loop import gbar, slit_domain
 
-    slits = list(slits)
-    if len(slits) != 4 or any(len(sl) != 4 for sl in slits):
-        raise ValueError("c1_hat needs four slits (a, b, c, d) of a 3x3 tessellation")
-    from .mobius import as_sympy
-
-    K = as_sympy("K", K, "[0, inf)")
-    x = as_sympy("x = cos(beta_1)", x, "[-1, 1]")
+    slits = _four_slits(slits)
+    K = as_exact(K, "K", "(0, inf)")
+    if K.is_number and not bool(K.evalf(30) > 0):
+        raise ValueError(f"K must be > 0 (the single-spring model is spherical), got K = {K}")
+    x = as_exact(x, "x = cos(beta_1)", "[-1, 1]")
+    try:
+        slit_domain(*slits[0], K)          # slit C_1 validated like gbar (sides, closure)
+    except ValueError as exc:
+        raise ValueError(f"slit C_1: {exc}") from None
     y = x
     for k in (3, 2, 1):                                # g_4 acts first
         try:
@@ -70,17 +79,36 @@ def c1_hat(slits, K, x):
             raise ValueError(f"slit C_{k + 1}: {exc}") from None
     c_ah = -y                                          # cos(alpha_hat_1) = -cos(beta_2)
     s_ah = sp.sqrt(1 - c_ah**2)                        # alpha_hat_1 in [0, pi]
-    a, b, c, d = (as_sympy(n, v, "(0, pi/sqrt(K))") for n, v in zip("abcd", slits[0]))
+    a, b, c, d = (as_exact(v, n, "(0, pi/sqrt(K))") for n, v in zip("abcd", slits[0]))
     r = sp.sqrt(K)
     Phi = c1hat_closed_form(sp.cos(a * r), sp.sin(a * r), sp.cos(b * r), sp.sin(b * r),
                             sp.cos(d * r), sp.sin(d * r), c_ah, s_ah, x, sp.sqrt(1 - x**2))
     return sp.acos(Phi) / r
 
 
+def _four_slits(slits):
+    if isinstance(slits, (str, bytes, dict)) or not hasattr(slits, "__iter__"):
+        raise ValueError(f"slits must be four (a, b, c, d) tuples, got {slits!r:.60}")
+    out = []
+    for sl in slits:
+        if isinstance(sl, (str, bytes, dict)) or not hasattr(sl, "__iter__"):
+            raise ValueError(f"each slit is a tuple (a, b, c, d), got {sl!r:.60}")
+        out.append(tuple(sl))
+    if len(out) != 4 or any(len(sl) != 4 for sl in out):
+        raise ValueError("c1_hat needs four slits (a, b, c, d) of a 3x3 tessellation")
+    return out
+
+
 def spring_energy(slits, K, x, k_s=1):
-    """Exact ``E_S = (k_S/2)(c_1 - c_hat_1)^2`` of the single-spring model (SM Sec. VI.A)."""
-    c1 = sp.sympify(list(slits)[0][2])
-    return sp.sympify(k_s) / 2 * (c1 - c1_hat(slits, K, x)) ** 2
+    """Exact ``E_S = (k_S/2)(c_1 - c_hat_1)^2`` of the single-spring model (SM Sec. VI.A).
+
+    Arguments as :func:`c1_hat`; ``k_s`` > 0 the spring constant (number or expression)."""
+    slits = _four_slits(slits)
+    k_s = as_exact(k_s, "k_s", "(0, inf)")
+    if k_s.is_number and not bool(k_s.evalf(30) > 0):
+        raise ValueError(f"k_s must be > 0, got {k_s}")
+    c1 = as_exact(slits[0][2], "c", "(0, pi/sqrt(K))")
+    return k_s / 2 * (c1 - c1_hat(slits, K, x)) ** 2
 
 
 @functools.lru_cache(maxsize=None)
@@ -148,7 +176,7 @@ class _Ser:
     """
 
     def __init__(self, coeffs):
-        c = [sp.sympify(v) for v in coeffs][: ORDER + 1]
+        c = [as_expr(v, "coefficient") for v in coeffs][: ORDER + 1]
         self.c = c + [sp.Integer(0)] * (ORDER + 1 - len(c))
 
     @classmethod
@@ -195,7 +223,7 @@ class _Ser:
         return _Ser(out)
 
     def __truediv__(self, o):
-        return self * (o.inv() if isinstance(o, _Ser) else _Ser.const(1 / sp.sympify(o)))
+        return self * (o.inv() if isinstance(o, _Ser) else _Ser.const(1 / as_expr(o, "divisor")))
 
     def compose_entire(self, coeffs):
         """f(self) for f = sum coeffs[k] z^k, valid when self has zero constant term."""

@@ -1,24 +1,48 @@
-"""Regenerate the README figures: ``python -m numeric.figures.make_figures``.
+"""Regenerate the README figures: ``python -m numeric.figures.make_figures [--out DIR]``.
 
 * ``loop_fig2d.png``   -- loop functions of the 3x3 pattern (side pi/3, K = 1, k = 0.4) and of
   its design compatible at cos(omega*) = 0, against the 45-degree line (main text Fig. 2(d));
 * ``pattern_5x5.png``, ``deploy_5x5_cos0.png`` -- a 5x5 pattern and its relaxed deployment;
 * ``energy_fig3a.png`` -- multispring energy of 5x5 shells for K = 1, 0.7, 0.4, 0 (Fig. 3(a)).
+
+The figures are written to ``--out DIR`` (default: the folder of this module, i.e. the
+README figures of a source checkout); ``--only NAME ...`` makes a subset.  Works from an
+installed copy: nothing is read from the source tree.
 """
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import os
+import sys
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from numeric import Tessellation  # noqa: E402
+__all__ = ["main", "loop_figure", "FIGURES", "HERE"]
 
 HERE = Path(__file__).resolve().parent
 
+#: figure name -> file name
+FIGURES = {
+    "loop": "loop_fig2d.png",
+    "pattern": "pattern_5x5.png",
+    "deploy": "deploy_5x5_cos0.png",
+    "energy": "energy_fig3a.png",
+}
 
-def loop_figure(path=HERE / "loop_fig2d.png"):
+
+def loop_figure(path=HERE / FIGURES["loop"]):
+    """Loop functions g(x) of the 3x3 pattern and of its design at cos(omega*) = 0 with
+    their compatible states (main text Fig. 2(d), eq:sp-comp) as a PNG at ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from numeric.patterns.pattern import Tessellation
+
     base = Tessellation.square(3, 3, side=np.pi / 3, K=1, kb=0.4)
     designed = base.design(0.0).tess
     fig, ax = plt.subplots(figsize=(4.6, 4.2))
@@ -37,19 +61,61 @@ def loop_figure(path=HERE / "loop_fig2d.png"):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+    return path
 
 
-def main():
+def _make(name, out):
     from numeric.tools import energy_cli, pattern_cli
 
-    loop_figure()
-    pattern_cli.main(["pattern", "--M", "5", "--N", "5", "--side", "pi/3", "--kb", "0.4",
-                      "--png", str(HERE / "pattern_5x5.png")])
-    pattern_cli.main(["deploy", "--M", "5", "--N", "5", "--side", "pi/3", "--kb", "0.4",
-                      "--cos-omega=0", "--view", "3d", "--png", str(HERE / "deploy_5x5_cos0.png")])
-    energy_cli.main(["--M", "5", "--N", "5", "--side", "pi/3", "--K", "1,0.7,0.4,0", "--kb", "0.4",
-                     "--steps", "40", "--png", str(HERE / "energy_fig3a.png")])
+    path = str(out / FIGURES[name])
+    if name == "loop":
+        loop_figure(path)
+        return 0
+    if name == "pattern":
+        return pattern_cli.main(["pattern", "--M", "5", "--N", "5", "--side", "pi/3", "--kb",
+                                 "0.4", "--quiet", "--png", path])
+    if name == "deploy":
+        return pattern_cli.main(["deploy", "--M", "5", "--N", "5", "--side", "pi/3", "--kb",
+                                 "0.4", "--cos-omega=0", "--view", "3d", "--quiet", "--png", path])
+    return energy_cli.main(["--M", "5", "--N", "5", "--side", "pi/3", "--K", "1,0.7,0.4,0",
+                            "--kb", "0.4", "--steps", "40", "--quiet", "--png", path])
+
+
+def main(argv=None):
+    """Write the figures; returns the exit status."""
+    p = argparse.ArgumentParser(prog="python -m numeric.figures.make_figures",
+                                description="Regenerate the README figures.",
+                                allow_abbrev=False)
+    p.add_argument("--out", default=str(HERE), metavar="DIR",
+                   help="folder to write the PNGs into (created if its parent exists; "
+                        "default: the folder of this module)")
+    p.add_argument("--only", nargs="+", choices=list(FIGURES), metavar="NAME",
+                   help=f"make only these figures ({', '.join(FIGURES)})")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    prog = p.prog
+    if out.exists() and not out.is_dir():
+        print(f"{prog}: error: --out {args.out!r} is not a folder", file=sys.stderr)
+        return 2
+    if not out.exists():
+        if not out.parent.is_dir():
+            print(f"{prog}: error: --out {args.out!r}: the folder {str(out.parent)!r} does "
+                  "not exist", file=sys.stderr)
+            return 2
+        out.mkdir()
+    if not os.access(out, os.W_OK | os.X_OK):
+        print(f"{prog}: error: --out {args.out!r} is not writable", file=sys.stderr)
+        return 2
+    for name in args.only or FIGURES:
+        with contextlib.redirect_stdout(io.StringIO()):  # the commands' summaries
+            code = _make(name, out)
+        if code:
+            print(f"{prog}: error: the {name} figure failed (exit status {code})",
+                  file=sys.stderr)
+            return code
+        print(out / FIGURES[name])
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

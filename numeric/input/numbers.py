@@ -130,6 +130,21 @@ def _parsed(text, name, allowed, mode):
     return Fraction(int(value.p), int(value.q)) if value.is_Rational else value
 
 
+def _texts_parsed(seq, name, allowed):
+    """A nested list with its text entries through the grammar (numpy would parse them itself)."""
+    out = []
+    for v in seq:
+        if isinstance(v, str):
+            out.append(_parsed(v, name, allowed, None))
+        elif isinstance(v, (bytes, bytearray)):
+            raise _not_real(name, v, allowed)
+        elif isinstance(v, (list, tuple)):
+            out.append(_texts_parsed(v, name, allowed))
+        else:
+            out.append(v)
+    return out
+
+
 def real_input_float(x, name, allowed):
     """``x`` as a float64 numpy array, or ValueError naming ``name`` and the ``allowed`` range.
 
@@ -145,6 +160,12 @@ def real_input_float(x, name, allowed):
         raise _not_real(name, x, allowed)
     if isinstance(x, str):
         x = _parsed(x, name, allowed, None)
+    elif isinstance(x, (bytes, bytearray)):
+        raise _not_real(name, x, allowed)
+    elif isinstance(x, (list, tuple)):
+        x = _texts_parsed(x, name, allowed)
+    if np.iscomplexobj(x):
+        raise _not_real(name, x, allowed)
     try:
         xa = np.asarray(x, dtype=float)
     except (TypeError, ValueError, OverflowError):

@@ -14,7 +14,9 @@ raises :class:`ExpressionError`, a ``ValueError``.
 Size is bounded so that no text can make the parser work for long: at most 200 characters,
 and every intermediate value must stay inside the float64 range (|v| < 1.8e308).  Exact
 parsing evaluates the expression in float64 first and rejects it at once when an
-intermediate overflows (``10**10**10``), before any exact integer is built.
+intermediate overflows (``10**10**10``), before any exact integer is built; the exponent of
+an exact power is limited to |p| <= 10000 (``(1+10**-20)**(10**20)`` is harmless in float64
+but would be a rational of 10**21 digits).
 
 >>> parse_number("pi/3")
 1.0471975511965976
@@ -35,6 +37,8 @@ __all__ = ["ExpressionError", "parse_number", "parse_exact", "parse_list"]
 _FUNCS = ("sqrt", "sin", "cos", "tan", "acos", "asin", "atan", "exp", "log")
 _CONSTS = ("pi", "e")
 _MAX_LEN = 200
+#: largest |numerator| of the exponent of an exact power (see :func:`parse_exact`)
+MAX_EXACT_EXPONENT = 10000
 
 
 class ExpressionError(ValueError):
@@ -64,7 +68,7 @@ def _walk(node, text, lib):
     if isinstance(node, ast.BinOp):
         ops = {ast.Add: lambda p, q: p + q, ast.Sub: lambda p, q: p - q,
                ast.Mult: lambda p, q: p * q, ast.Div: lambda p, q: p / q,
-               ast.Pow: lambda p, q: p ** q}
+               ast.Pow: lib.get("pow", lambda p, q: p ** q)}
         op = ops.get(type(node.op))
         if op is None:
             _fail(text)
@@ -95,6 +99,8 @@ def _tree(text):
     text = text.strip()
     if not text or len(text) > _MAX_LEN:
         raise ExpressionError(f"expression must have 1 to {_MAX_LEN} characters, got {len(text)}")
+    if "_" in text:   # no names of the grammar have one; "1_0" would be Python's 10
+        _fail(text, "underscore")
     try:
         return ast.parse(text, mode="eval"), text
     except SyntaxError:
@@ -124,9 +130,18 @@ def parse_exact(text):
     def num(v, _t):
         return sp.Integer(v) if isinstance(v, int) else sp.Rational(repr(v))
 
+    def power(base, exponent):
+        # an exact power with a huge exponent (``(1+10**-20)**(10**20)``) would build a huge
+        # rational although its float value is harmless: bound the exponent's numerator
+        if exponent.is_Rational and abs(exponent.p) > MAX_EXACT_EXPONENT \
+                and base not in (0, 1, -1):
+            raise ExpressionError(f"{text!r}: exponents of exact powers are limited to "
+                                  f"|p| <= {MAX_EXACT_EXPONENT} (got {exponent})")
+        return base ** exponent
+
     lib = {"num": num, "pi": sp.pi, "e": sp.E, "sqrt": sp.sqrt, "sin": sp.sin, "cos": sp.cos,
            "tan": sp.tan, "acos": sp.acos, "asin": sp.asin, "atan": sp.atan, "exp": sp.exp,
-           "log": sp.log}
+           "log": sp.log, "pow": power}
     value = _walk(tree, text, lib)
     if not (value.is_real and value.is_finite):
         raise ExpressionError(f"{text!r} is not a finite real number")

@@ -16,20 +16,26 @@ from __future__ import annotations
 
 import numpy as np
 
-from numeric.input.precision import check_dps, result, working
-from numeric.slits.slit import Slit
 from numeric.input.numbers import eval_exact, real_input_float, real_input_mp, show_number
+from numeric.input.precision import result, working
+from numeric.slits.common import _dps
+from numeric.slits.slit import Slit
 
 __all__ = ["mobius_loop", "mobius_pq"]
 
 
 def _slits(pairs, K):
+    what = "four (a_i, b_i) pairs of Moebius slits a_i = c_i, b_i = d_i"
+    if pairs is None or isinstance(pairs, (str, bytes)) or not hasattr(pairs, "__iter__"):
+        raise ValueError(f"pairs must be {what}, got {pairs!r}")
     pairs = list(pairs)
     if len(pairs) != 4:
         raise ValueError(f"a 3x3 loop needs 4 (a_i, b_i) pairs, got {len(pairs)}")
     out = []
     for p in pairs:
         try:
+            if isinstance(p, (str, bytes)):
+                raise TypeError
             a, b = p
         except (TypeError, ValueError):
             raise ValueError(f"each pair must be (a_i, b_i), got {p!r}") from None
@@ -66,7 +72,7 @@ def _pq(ctx, slits):
 
 def mobius_pq(pairs, K, dps=None):
     """(P, Q, P - Q) of eq:sp-para-loop for pairs [(a_1, b_1), ..., (a_4, b_4)]."""
-    check_dps(dps)
+    dps = _dps(dps)
     slits = _slits(pairs, K)
     with working(17 if dps is None else dps) as ctx:
         vals = _pq(ctx, slits)
@@ -91,7 +97,7 @@ def mobius_loop(pairs, K, x, dps=None):
     >>> mobius_loop(pairs, 1, -1.0), mobius_loop(pairs, 1, 1.0), mobius_loop(pairs, 0, 0.25)
     (-1.0, 1.0, 0.25)
     """
-    check_dps(dps)
+    dps = _dps(dps)
     slits = _slits(pairs, K)
     if dps is None:
         with working(17) as ctx:

@@ -61,7 +61,7 @@ Consequences:
   discriminant c d a b, which is where sqrt(abcd) comes from.  At K = 0:
   -(d/b) (a+b)^2/(sqrt(ac)+sqrt(bd))^2; for a = c, b = d it is
   -cos^2(l sqrt K)/cos^2((a-b) sqrt K/2) = -P/Q as eq:sp-gei-para requires.  Tested against
-  a one-sided mpmath.diff of the 3D reference (tests/test_numeric_slit.py).
+  a one-sided mpmath.diff of the 3D reference (tests/slits/test_slit.py).
 * derivatives: w' = N0 (D - u D')/D**2, w'' = N0 (-u D'' D - 2 D' (D - u D'))/D**3 with
   D - u D' = e0 + (4 q_a - (q_a + 2 q_b) u)/(2 sqrt q) = e0 + q_b (2 (Uq - u) + Uq v)/(2 sqrt q)
   > 0 (Uq = q_a/q_b), q = v (q_a - q_b u), q_a = 2pm,
@@ -78,7 +78,7 @@ Moebius slits (a = c, b = d) use eq:gei / eq:sp-gei-para instead: N0 = 2P, e0 = 
 e1 = P - Q = -K s_a s_b, h0 = Q, h1 = P, no root (P = cos^2(l sqrt K),
 Q = cos^2((a-b) sqrt K/2)).
 
-Accuracy (float64 vs 60 digits; tests/test_numeric_slit.py and a seeded scan of general,
+Accuracy (float64 vs 60 digits; tests/slits/test_slit.py, test_backend.py and a seeded scan of general,
 kite, thin, near-pi slits and K in {0, 1e-30, 1e-8, 0.3, 1, 3}): gbar to <= 6e-16 absolute,
 gbar', gbar'' to <= 1e-14 relative on the whole domain including the compact end x = 1 and
 points 1e-14 (relative) from the far end x_min: the zero of q at gamma = pi is kept exact by
@@ -89,7 +89,7 @@ to 0, which happens only for nearly-Moebius slits at alpha -> pi (absolute error
 ~1e-16/beta).  mpmath evaluation adds ``GUARD_DIGITS`` and rounds once.
 
 Input lengths and K are stored exactly (floats as their exact binary value, strings parsed
-by :func:`numeric.parse.parse_exact`, SymPy numbers kept symbolic and evaluated at each
+by the safe grammar of :mod:`numeric.input.parse`, SymPy numbers kept symbolic and evaluated at each
 precision).  Closure a + b = c + d is checked exactly; a float slit that closes only up to
 a few ulps is *snapped*: d := a + b - c (exactly), ``slit.snapped`` is True.
 """
@@ -100,18 +100,22 @@ from fractions import Fraction
 
 import mpmath
 import numpy as np
-from mpmath import libmp
 
-from numeric.input.numbers import (eval_exact, exact_number, real_input_float, real_input_mp,
-                                   show_number)
-from numeric.input.precision import GUARD_DIGITS, bits, check_dps, result, to_ctx, working
+from numeric.input.numbers import eval_exact, real_input_float, real_input_mp, show_number
+from numeric.input.precision import result, working
+from numeric.slits import kernel as _k
+from numeric.slits.backend import FLOAT64, FLOAT64_SCALAR, mp_backend
+from numeric.slits.coefficients import SlitCoefficients, for_backend, mp_coefficients
+from numeric.slits.common import _dps, _exact_arg, solve_increasing
 
-__all__ = ["Slit", "SlitCoefficients", "solve_increasing"]
+__all__ = ["Slit", "SlitCoefficients", "solve_increasing", "SNAP_ULPS"]
 
 #: closure a+b-c-d of float input up to this many ulps of a+b is treated as rounding
 SNAP_ULPS = 8
 _SYMPY_ZERO = mpmath.mpf("1e-40")
-_TWO = libmp.from_int(2)
+_X_NAME = "x = cos(alpha)"
+#: points per chunk of the vectorised float64 evaluation (temporaries stay in cache)
+_CHUNK = 8192
 
 
 def _exact_add(*terms):
@@ -131,65 +135,24 @@ def _num(value, dps=60):
         return result(eval_exact(ctx, value), dps)
 
 
-def solve_increasing(fun, lo, hi, tol, ctx=None, x0=None, maxit=400):
-    """Root of an increasing function on [lo, hi] (fun(lo) < 0 <= fun(hi)) by Newton with
-    bisection safeguard; fun returns (value, derivative)."""
-    x = hi if x0 is None else x0
-    for _ in range(maxit):
-        fx, dfx = fun(x)
-        if fx == 0:
-            return x
-        if fx > 0:
-            hi = x
-        else:
-            lo = x
-        newton_ok = False
-        if dfx != 0 and (ctx is None and math.isfinite(dfx) or ctx is not None
-                         and ctx.isfinite(dfx)):
-            step = fx / dfx
-            if abs(step) <= tol * (abs(x) + tol):
-                return x - step  # converged (x - step may round to x itself)
-            xn = x - step
-            if lo < xn < hi:
-                newton_ok = True
-        if not newton_ok:
-            xn = (lo + hi) / 2
-        if abs(xn - x) <= tol * (abs(xn) + tol) or hi - lo <= tol * (abs(hi) + tol):
-            return xn
-        x = xn
-    return x
+_SIDES = "0 < a, b, c, d with a + b = c + d < pi/sqrt(K)"
+_KRANGE = "K >= 0 (sphere K > 0, plane K = 0) with a + b < pi/sqrt(K)"
 
 
-# --------------------------------------------------------------------------- coefficients
-class SlitCoefficients:
-    """Numbers that define w(u) = 1 + cos(beta) for one slit at one precision.
-
-    ``mobius``: D(u) = h0 v + h1 u (no root); else D(u) = h0 v + h1 u + sqrt(v (qa - qb u))
-    (v = 2 - u, e0 = 2 h0, e1 = h1 - h0 used by the derivatives).
-    ``U`` = min(2, Uq): upper end of the feasible u = 1 - cos(alpha), Uq = 2m/p the zero of
-    q at gamma = pi (``Uq_lo``, ``Uq1`` = Uq - 1, ``Uq1_lo``: double-double parts, float
-    only); p = s_a s_d, m = s_b s_c, ratio_bd = s_a s_b/(s_c s_d); mp2 = (m - p)^2,
-    cs2 = K s_{a+b}^2 (rationalised derivatives); half: data of :meth:`Slit._half_sines`.
-    Values are floats (dps None) or mpf of the context they were built in.
-    """
-
-    __slots__ = ("N0", "e0", "e1", "qa", "qb", "U", "mobius", "p", "m", "ratio_bd",
-                 "two_m", "Uq", "Uq_lo", "Uq1", "Uq1_lo", "h0", "h1", "mp2",
-                 "cs2", "half")
-
-    def __init__(self, **kw):
-        for k, v in kw.items():
-            setattr(self, k, v)
-
-
-# --------------------------------------------------------------------------- Slit
 class Slit:
     """A slit (convex void) with sides a, b, c, d on curvature K >= 0 (SM Sec. II).
 
-    Validation on construction (``ValueError`` naming the condition and the allowed range):
+    Validation on construction (``ValueError`` naming the argument and the allowed range):
     K >= 0; every side > 0; a + b = c + d (closure; float input within ``SNAP_ULPS`` ulps is
     snapped, d := a + b - c); a + b < pi/sqrt(K) (a convex spherical quadrilateral has
-    perimeter 2(a+b) < 2 pi/sqrt(K); this implies every side < pi/sqrt(K)).
+    perimeter 2(a+b) < 2 pi/sqrt(K); this implies every side < pi/sqrt(K)).  Numbers follow
+    :mod:`numeric.input.numbers` (strings only through the safe grammar).
+
+    Methods take ``dps=None`` (float64; numpy arrays vectorised) or an int (mpmath, ``dps``
+    correct digits).  At the far domain end x_lo (alpha = pi or gamma = pi; q = 0) the
+    derivatives diverge: ``gbar_prime(x_lo) = -inf``, ``gbar_second(x_lo) = +inf`` (float
+    ``-inf``/``inf``, mpmath ``-inf``/``+inf``); x_lo is the end as returned by
+    :meth:`domain` at any precision.
 
     >>> s = Slit(0.5, 0.4, 0.45, 0.45)
     >>> round(float(s.gbar(1.0)), 12)          # compact state: beta = pi
@@ -202,16 +165,17 @@ class Slit:
         vals = []
         inexact = False
         for name, v in zip("abcd", (a, b, c, d)):
-            ex, flo = exact_number(v, name)
+            ex, flo = _exact_arg(v, f"side {name}", _SIDES)
             vals.append(ex)
             inexact |= flo
-        Kx, Kflo = exact_number(K, "K")
+        Kx, Kflo = _exact_arg(K, "curvature K", _KRANGE)
         inexact_any = inexact or Kflo
         if _num(Kx, 30) < 0:
             raise ValueError(f"curvature K must be >= 0 (sphere K > 0 or plane K = 0), got {K!r}")
         for name, v in zip("abcd", vals):
             if _num(v, 30) <= 0:
-                raise ValueError(f"side {name} must be a positive length, got {v}")
+                raise ValueError(f"side {name} must be a positive length, got {v}; "
+                                 f"allowed: {_SIDES}")
         a_, b_, c_, d_ = vals
         self.snapped = False
         diff = _exact_add((1, a_), (1, b_), (-1, c_), (-1, d_))
@@ -227,7 +191,7 @@ class Slit:
                 d_ = _exact_add((1, a_), (1, b_), (-1, c_))
                 self.snapped = True
                 if _num(d_, 30) <= 0:
-                    raise ValueError("side d must be a positive length")
+                    raise ValueError(f"side d must be a positive length; allowed: {_SIDES}")
             else:
                 raise ValueError(
                     "closure a + b = c + d violated (a slit is one geodesic cut at the compact "
@@ -245,8 +209,7 @@ class Slit:
                     raise ValueError(
                         f"a + b = {mpmath.nstr(per, 8)} must be < pi/sqrt(K) = "
                         f"{mpmath.nstr(lim, 8)} (a convex spherical quadrilateral has perimeter "
-                        "2(a+b) < 2 pi/sqrt(K)); allowed side lengths: 0 < a, b, c, d, "
-                        "a + b = c + d < pi/sqrt(K)")
+                        f"2(a+b) < 2 pi/sqrt(K)); allowed side lengths: {_SIDES}")
         self.is_mobius = (a_ == c_ and b_ == d_)
         self._a_minus_c = _exact_add((1, a_), (-1, c_))
         self._a_minus_d = _exact_add((1, a_), (-1, d_))
@@ -269,7 +232,7 @@ class Slit:
 
     def values(self, dps=None):
         """(a, b, c, d, K) as floats (dps None) or mpf rounded once to ``dps`` digits."""
-        check_dps(dps)
+        dps = _dps(dps)
         if dps is None:
             with working(17) as ctx:
                 return tuple(float(eval_exact(ctx, v)) for v in self.lengths + (self.K,))
@@ -277,232 +240,67 @@ class Slit:
             return tuple(result(eval_exact(ctx, v), dps) for v in self.lengths + (self.K,))
 
     # ----------------------------------------------------------------- coefficients
-    def _mp_coeffs(self, ctx):
-        """Coefficients in ``ctx`` (mpf of ctx)."""
-        a, b, c, d = (eval_exact(ctx, v) for v in self.lengths)
-        K = eval_exact(ctx, self.K)
-        if self.planar:
-            def s(t):
-                return t
-            cos2l = ctx.one
-            r = ctx.zero
-        else:
-            r = ctx.sqrt(K)
+    def _mp_dict(self, ctx):
+        return mp_coefficients(ctx, self.lengths, self.K, self.planar,
+                               self.is_mobius and not self._force_general,
+                               self._a_minus_c, self._a_minus_d)
 
-            def s(t):
-                return ctx.sin(t * r) / r
-            cos2l = ctx.cos((a + b) * r)
-        sa, sb, sc, sd = s(a), s(b), s(c), s(d)
-        p, m = sa * sd, sb * sc
-        ratio_bd = (sa * sb) / (sc * sd)
-        if self.is_mobius and not self._force_general:
-            if self.planar:
-                P = Q = ctx.one
-            else:
-                P = ctx.cos((a + b) * r / 2) ** 2
-                Q = ctx.cos((a - b) * r / 2) ** 2
-            return dict(N0=2 * P, e0=2 * Q, e1=-K * sa * sb, h0=Q, h1=P, qa=ctx.zero, qb=ctx.zero,
-                        mp2=ctx.zero, cs2=ctx.zero, half=None,
-                        U=ctx.mpf(2), mobius=True, p=p, m=m, ratio_bd=ratio_bd, two_m=2 * m,
-                        Uq=ctx.mpf(2), Uq_lo=ctx.zero, Uq1=ctx.one, Uq1_lo=ctx.zero)
-        s2l = s(a + b)
-        U = ctx.mpf(2) if m >= p else 2 * m / p
-        e0 = sa * sc + sb * sd
-        # m - p = s_b s_c - s_a s_d = -s_{a+b} s_{a-c} (product form: no cancellation for
-        # nearly parallelogram slits; a - c is taken exactly)
-        m_p = -s2l * s(eval_exact(ctx, self._a_minus_c))
-        # half-angle data for sin^2(beta/2), sin^2(delta/2) (see _half_sines)
-        dl = eval_exact(ctx, self._a_minus_d) / 2
-        s1, s2 = (a + d) / 2, (b + c) / 2
-        cosf = (lambda t: ctx.one) if self.planar else (lambda t: ctx.cos(t * r))
-        half = (s(dl), cosf(dl), s(s1), cosf(s1), s(s2), cosf(s2), K * p / 2, sa * sb, sc * sd)
-        return dict(N0=sd * s2l ** 2 / sb, e0=e0, e1=p * cos2l, h0=e0 / 2, h1=s2l * s(a + d) / 2,
-                    mp2=m_p * m_p, cs2=K * s2l * s2l, half=half,
-                    qa=2 * p * m, qb=p * p, U=U, mobius=False, p=p, m=m, ratio_bd=ratio_bd,
-                    two_m=2 * m, Uq=2 * m / p, Uq_lo=ctx.zero,
-                    Uq1=2 * m / p - 1, Uq1_lo=ctx.zero)
+    def _coeffs_float(self):
+        key = ("f", self._force_general)
+        cf = self._cache.get(key)
+        if cf is None:
+            with working(17) as ctx:
+                raw = self._mp_dict(ctx)
+                cf = for_backend(FLOAT64, raw)
+                for k, v in raw.items():  # float64 must represent every coefficient
+                    if isinstance(v, bool) or v is None:
+                        continue
+                    for m, f in zip(v if isinstance(v, tuple) else (v,),
+                                    getattr(cf, k) if isinstance(v, tuple) else (getattr(cf, k),)):
+                        if not math.isfinite(f) or (f == 0) != (m == 0):
+                            raise ValueError(
+                                f"{self!r}: the side lengths are outside the float64 range of "
+                                f"this slit's coefficients ({k} = {mpmath.nstr(m, 6)}); "
+                                "use dps=... (mpmath)")
+            self._cache[key] = cf
+        return cf
 
-    def coefficients(self, dps=None, ctx=None):
-        """:class:`SlitCoefficients` at ``dps`` (floats for None).  With ``ctx`` (an mpmath
-        context from :func:`numeric.precision.working`) values are mpf of that context."""
-        check_dps(dps)
-        if ctx is not None:
-            okey = ("obj", id(ctx), ctx.prec, self._force_general)
-            hit = self._cache.get(okey)
-            if hit is not None and hit[0] is ctx:
-                return hit[1]
-        key = ("f", self._force_general) if ctx is None and dps is None else \
-              ("m", ctx.prec if ctx is not None else bits(dps + GUARD_DIGITS),
-               self._force_general)
+    def _coeffs_ctx(self, ctx):
+        """Coefficients as mpf of ``ctx`` (cached per context and precision)."""
+        fg = self._force_general
+        okey = ("obj", id(ctx), ctx.prec, fg)
+        hit = self._cache.get(okey)
+        if hit is not None and hit[0] is ctx:
+            return hit[1]
+        key = ("m", ctx.prec, fg)
         raw = self._cache.get(key)
+        bk = mp_backend(ctx)
         if raw is None:
-            if key[0] == "f":
-                with working(17) as c2:
-                    cf = self._mp_coeffs(c2)
-                    raw = {k: (v if isinstance(v, bool) or v is None else
-                               tuple(float(t) for t in v) if isinstance(v, tuple) else float(v))
-                           for k, v in cf.items()}
-                    # Uq = qa/qb (the zero of q at gamma = pi) as a double-double, so that
-                    # qa - qb u = qb ((Uq - u) + Uq_lo) keeps relative accuracy near it
-                    raw["Uq_lo"] = float(cf["Uq"] - raw["Uq"])
-                    # and Uq - 1, for Uq - u = (Uq - 1) + x at the slit level (x = cos alpha)
-                    raw["Uq1"] = float(cf["Uq"] - 1)
-                    # Uq1_lo = Uq - (1 + Uq1): 1 + Uq1 is formed exactly (a Fraction), so
-                    # the low part keeps full relative accuracy even when Uq is tiny
-                    t = Fraction(1) + Fraction(raw["Uq1"])
-                    raw["Uq1_lo"] = float(cf["Uq"] - c2.mpf(t.numerator) / t.denominator)
-            else:
-                if ctx is not None:
-                    cf = self._mp_coeffs(ctx)
-                else:
-                    with working(dps) as c2:
-                        cf = self._mp_coeffs(c2)
-                raw = {k: (v if isinstance(v, bool) or v is None else
-                           tuple(t._mpf_ for t in v) if isinstance(v, tuple) else v._mpf_)
-                       for k, v in cf.items()}
-            self._cache[key] = raw
-        if key[0] == "f":
-            return SlitCoefficients(**raw)
-        if ctx is None:
-            mk = mpmath.mp.make_mpf
+            obj = for_backend(bk, self._mp_dict(ctx))
+            self._cache[key] = {k: _raw(v) for k, v in obj.as_dict().items()}
         else:
-            mk = ctx.make_mpf
-
-        def conv(v):
-            if isinstance(v, bool) or v is None:
-                return v
-            if isinstance(v, tuple) and not isinstance(v[0], int):
-                return tuple(mk(t) for t in v)
-            return mk(v)
-        obj = SlitCoefficients(**{k: conv(v) for k, v in raw.items()})
-        if ctx is None:
-            return obj
-        # objects bound to this (thread-local, pooled) context; the context is kept alive
-        # by the entry, so its id cannot be reused while cached
+            obj = SlitCoefficients(**{k: _cooked(ctx.make_mpf, v) for k, v in raw.items()})
         if len(self._cache) > 256:
             self._cache.clear()
+        # objects bound to this (thread-local, pooled) context; the entry keeps the context
+        # alive, so its id cannot be reused while cached
         self._cache[okey] = (ctx, obj)
         return obj
 
-    def _raw_coeffs(self, ctx):
-        """Raw libmp tuples of the coefficients at ``ctx.prec`` (for the fast mp chain)."""
-        key = ("m", ctx.prec, self._force_general)
-        raw = self._cache.get(key)
-        if raw is None:
-            self.coefficients(ctx=ctx)
-            raw = self._cache[key]
-        return raw
-
-    @staticmethod
-    def _w_raw(raw, u, prec):
-        """w(u) on raw mpf tuples with libmp (same formula as :meth:`_w_mp`)."""
-        add, mul = libmp.mpf_add, libmp.mpf_mul
-        v = libmp.mpf_sub(_TWO, u, prec, "n")
-        D = add(mul(raw["h0"], v, prec, "n"), mul(raw["h1"], u, prec, "n"), prec, "n")
-        if not raw["mobius"]:
-            q = mul(mul(raw["qb"], v, prec, "n"), libmp.mpf_sub(raw["Uq"], u, prec, "n"),
-                    prec, "n")
-            if q[0] == 0 and q != libmp.fzero:  # positive
-                D = add(D, libmp.mpf_sqrt(q, prec, "n"), prec, "n")
-        return libmp.mpf_div(mul(raw["N0"], u, prec, "n"), D, prec, "n")
-
-    # ----------------------------------------------------------------- core in u
-    # D(u) = h0 v + h1 u + sqrt(q), v = 2 - u: h0 = e0/2 > 0 and h1 = s_{a+b} s_{a+d}/2
-    # (= e0/2 + e1, an identity) are >= 0 whenever a + d <= pi/sqrt(K), so D is then a sum
-    # of non-negative terms (Moebius: D = Q v + P u, no cancellation as P -> 0).
-    @staticmethod
-    def _w_float(cf, u, v=None, dU=None):
-        """w = 1 + cos(beta) for u = 1 - cos(alpha) (float / numpy)."""
-        if v is None:
-            v = 2.0 - u
-        if cf.mobius:
-            return cf.N0 * u / (cf.h0 * v + cf.h1 * u)
-        if dU is None:
-            dU = (cf.Uq - u) + cf.Uq_lo
-        q = np.maximum(v * (cf.qb * dU), 0.0)
-        return cf.N0 * u / (cf.h0 * v + cf.h1 * u + np.sqrt(q))
-
-    @staticmethod
-    def _w_mp(ctx, cf, u, v=None, dU=None):
-        if v is None:
-            v = 2 - u
-        if cf.mobius:
-            return cf.N0 * u / (cf.h0 * v + cf.h1 * u)
-        q = v * (cf.qb * (cf.Uq - u))
-        if q < 0:
-            q = ctx.zero
-        return cf.N0 * u / (cf.h0 * v + cf.h1 * u + ctx.sqrt(q))
-
-    @staticmethod
-    def _jet_float(cf, u, v=None, order=2, dU=None):
-        """(w, w', w'') at u (float/numpy); +inf derivatives where q = 0."""
-        if v is None:
-            v = 2.0 - u
-        if cf.mobius:
-            D = cf.h0 * v + cf.h1 * u
-            w = cf.N0 * u / D
-            w1 = cf.N0 * cf.e0 / (D * D)
-            w2 = -2.0 * cf.e1 * w1 / D
-            return w, w1, w2
-        if dU is None:
-            dU = (cf.Uq - u) + cf.Uq_lo
-        lin = cf.qb * dU
-        q = np.maximum(v * lin, 0.0)
-        sq = np.sqrt(q)
-        D = cf.h0 * v + cf.h1 * u + sq
-        w = cf.N0 * u / D
-        with np.errstate(divide="ignore", invalid="ignore"):
-            # 4 qa - (qa + 2 qb) u = qb (2 (Uq - u) + Uq v): non-negative terms
-            G = cf.e0 + cf.qb * (2.0 * dU + cf.Uq * v) / (2.0 * sq)
-            w1 = cf.N0 * G / (D * D)
-            if order < 2:
-                w1 = np.where(sq == 0, np.inf, w1) if np.ndim(w1) else (
-                    math.inf if sq == 0 else w1)
-                return w, w1, None
-            X = lin + cf.qb * v  # = -q'
-            if cf.e1 >= 0:
-                # D' = e1 - X/(2 sqrt q) rationalised: 4 e1^2 q - X^2 = -4 qb ((m-p)^2 +
-                # K s_{a+b}^2 q), so D' < 0 without cancellation
-                Dp = -4.0 * cf.qb * (cf.mp2 + cf.cs2 * q) / (2.0 * sq * (2.0 * cf.e1 * sq + X))
-            else:
-                Dp = cf.e1 - X / (2.0 * sq)
-            # D'' = (4 q qb - q'^2)/(4 q^1.5) = -qb (m-p)^2/(q sqrt q) < 0
-            Dpp = -cf.qb * cf.mp2 / (q * sq)
-            w2 = cf.N0 * (-u * Dpp * D - 2.0 * Dp * G) / (D * D * D)
-        w1 = np.where(sq == 0, np.inf, w1) if np.ndim(w1) else (math.inf if sq == 0 else w1)
-        w2 = np.where(sq == 0, np.inf, w2) if np.ndim(w2) else (math.inf if sq == 0 else w2)
-        return w, w1, w2
-
-    @staticmethod
-    def _jet_mp(ctx, cf, u, v=None, order=2, dU=None):
-        if v is None:
-            v = 2 - u
-        if cf.mobius:
-            D = cf.h0 * v + cf.h1 * u
-            w = cf.N0 * u / D
-            w1 = cf.N0 * cf.e0 / (D * D)
-            w2 = -2 * cf.e1 * w1 / D
-            return w, w1, w2
-        lin = cf.qb * (cf.Uq - u)
-        q = v * lin
-        if q <= 0:
-            D = cf.h0 * v + cf.h1 * u
-            return cf.N0 * u / D, ctx.inf, ctx.inf
-        sq = ctx.sqrt(q)
-        D = cf.h0 * v + cf.h1 * u + sq
-        w = cf.N0 * u / D
-        G = cf.e0 + cf.qb * (2 * (cf.Uq - u) + cf.Uq * v) / (2 * sq)
-        w1 = cf.N0 * G / (D * D)
-        if order < 2:
-            return w, w1, None
-        X = lin + cf.qb * v
-        if cf.e1 >= 0:
-            Dp = -4 * cf.qb * (cf.mp2 + cf.cs2 * q) / (2 * sq * (2 * cf.e1 * sq + X))
-        else:
-            Dp = cf.e1 - X / (2 * sq)
-        Dpp = -cf.qb * cf.mp2 / (q * sq)
-        w2 = cf.N0 * (-u * Dpp * D - 2 * Dp * G) / (D * D * D)
-        return w, w1, w2
+    def coefficients(self, dps=None, ctx=None):
+        """:class:`SlitCoefficients` at ``dps`` (floats for None).  With ``ctx`` (an mpmath
+        context from :func:`numeric.input.precision.working`) values are mpf of that
+        context; with an int ``dps`` they are global-context mpf carrying dps + guard
+        digits."""
+        dps = _dps(dps)
+        if ctx is not None:
+            return self._coeffs_ctx(ctx)
+        if dps is None:
+            return self._coeffs_float()
+        with working(dps) as c2:
+            obj = self._coeffs_ctx(c2)
+            return SlitCoefficients(**{k: _cooked(mpmath.mp.make_mpf, _raw(v))
+                                       for k, v in obj.as_dict().items()})
 
     # ----------------------------------------------------------------- domain
     def domain(self, dps=None):
@@ -511,175 +309,163 @@ class Slit:
         x_min = 1 - U, U = min(2, 2 s_b s_c/(s_a s_d)): at x_min alpha = pi (U = 2) or
         gamma = pi; at x = 1 the void is compact (alpha = gamma = 0, beta = delta = pi).
         """
-        check_dps(dps)
+        dps = _dps(dps)
         if dps is None:
-            cf = self.coefficients(None)
-            return (1.0 - cf.U, 1.0)
+            return (1.0 - self._coeffs_float().U, 1.0)
         with working(dps) as ctx:
-            cf = self.coefficients(ctx=ctx)
+            cf = self._coeffs_ctx(ctx)
             return (result(1 - cf.U, dps), result(ctx.one, dps))
 
     def slope_at_compact(self, dps=None):
         """gbar'(1) = -(s_d/s_b) s_{a+b}^2/(sqrt(s_a s_c) + sqrt(s_b s_d))^2 (compact limit)."""
         return self.gbar_prime(1, dps)
 
-    def _u_float(self, x):
-        cf = self.coefficients(None)
-        lo = 1.0 - cf.U
-        x = real_input_float(x, "x = cos(alpha)",
-                             f"the feasible domain [{show_number(lo)}, 1] of {self!r}")
-        tol = 4 * np.finfo(float).eps
-        if np.any(x > 1.0) or np.any(x < lo - tol * (1 + abs(lo))):
-            bad = x[(x > 1.0) | (x < lo - tol * (1 + abs(lo)))].ravel()[0]
-            raise ValueError(f"x = cos(alpha) = {show_number(bad)} outside the feasible domain "
-                             f"[{show_number(lo)}, 1] of {self!r} (no convex void there)")
-        x = np.maximum(x, lo)
-        u, v = 1.0 - x, 1.0 + x
-        dU = np.maximum((cf.Uq1 + x) + cf.Uq1_lo, 0.0)  # = Uq - u without rounding 1 - x
-        if u.ndim == 0:
-            return cf, float(u), float(v), float(dU)
-        return cf, u, v, dU
+    def _domain_text(self, lo):
+        return f"the feasible domain [{show_number(lo)}, 1] of {self!r}"
 
-    def _u_mp(self, ctx, x, dps):
-        cf = self.coefficients(ctx=ctx)
-        lo = 1 - cf.U
-        xv = real_input_mp(ctx, x, "x = cos(alpha)",
-                           f"the feasible domain [{mpmath.nstr(lo, 12)}, 1] of {self!r}")
-        tol = ctx.mpf(10) ** (-dps) * 4
-        if isinstance(x, (float, np.floating)):
-            tol = max(tol, ctx.mpf(2) ** -51)
-        if xv > 1 or xv < lo - tol * (1 + abs(lo)):
-            raise ValueError(f"x = cos(alpha) = {mpmath.nstr(xv, 12)} outside the feasible "
-                             f"domain [{mpmath.nstr(lo, 12)}, 1] of {self!r}")
+    def _x_float(self, x, want_end=False):
+        """(backend, coefficients, x clipped into the domain, at_end) for float64 input x
+        (Python float: the scalar backend; array: numpy); at_end (x is the far end x_lo,
+        see :meth:`_in_mp`) only if ``want_end``, else None."""
+        cf = self._coeffs_float()
+        lo = 1.0 - cf.U
+        if type(x) is not float or not math.isfinite(x):
+            x = real_input_float(x, _X_NAME, self._domain_text(lo))
+            if x.ndim == 0:
+                x = float(x)
+        tol = 4 * 2.0 ** -52 * (1 + abs(lo))
+        x_one = 1.0
+        if type(x) is float:
+            if not lo - tol <= x <= 1.0:
+                raise ValueError(f"{_X_NAME} = {show_number(x)} outside "
+                                 f"{self._domain_text(lo)} (no convex void there)")
+            # (lo = 1.0: both ends round to the compact one, which wins)
+            end = want_end and lo < x_one and x <= lo
+            return FLOAT64_SCALAR, cf, (lo if x < lo else x), end
+        end = None
+        if x.size:
+            x_min = x.min()
+            if not (x_min >= lo - tol and x.max() <= 1.0):
+                bad = (x > 1.0) | (x < lo - tol)
+                raise ValueError(f"{_X_NAME} = {show_number(x[bad].ravel()[0])} outside "
+                                 f"{self._domain_text(lo)} (no convex void there)")
+            if x_min < lo:
+                x = np.maximum(x, lo)
+            if want_end and lo < x_one and x_min <= lo:
+                end = x <= lo
+        return FLOAT64, cf, x, end
+
+    def _float_eval(self, x, fn, n_out=1, want_end=False):
+        """fn(bk, cf, u, v, dU, at_end) on float64 input: one call for a scalar, chunks of
+        ``_CHUNK`` points (cache sized temporaries) into preallocated outputs for arrays."""
+        bk, cf, x, end = self._x_float(x, want_end)
+        if bk.scalar:
+            return fn(bk, cf, *_k.slit_inputs(bk, cf, x), _end(cf, end))
+        flat = x.reshape(-1)
+        ends = None if end is None else end.reshape(-1)
+        outs = [np.empty_like(flat) for _ in range(n_out)]
+        inputs = _k.slit_inputs
+        with bk.errstate():
+            for i in range(0, flat.size, _CHUNK):
+                part = slice(i, i + _CHUNK)
+                e = None
+                if ends is not None:
+                    e = ends[part]
+                    e = _end(cf, e) if e.any() else None
+                r = fn(bk, cf, *inputs(bk, cf, flat[part]), e)
+                if n_out == 1:
+                    outs[0][part] = r
+                else:
+                    for o, ri in zip(outs, r):
+                        o[part] = ri
+        outs = [o.reshape(x.shape) for o in outs]
+        return outs[0] if n_out == 1 else tuple(outs)
+
+    def _mp_limits(self, ctx, cf, dps):
+        """Cached per precision: (lo, lower acceptance bound for exact / float input, upper
+        bound of the end test for exact / float input, the float64 end, the dps end, the
+        allowed-range text) as raw mpf tuples (texts as str)."""
+        key = ("lim", ctx.prec, dps, self._force_general)
+        lim = self._cache.get(key)
+        if lim is None:
+            lo = 1 - cf.U
+            tol = ctx.mpf(10) ** (-dps) * 4
+            tol_f = max(tol, ctx.mpf(2) ** -51)
+            try:
+                lo_f = 1.0 - self._coeffs_float().U
+                # (lo_f = 1.0: both ends round to the compact one, which wins)
+                lo_f = ctx.mpf(lo_f)._mpf_ if lo_f < 1.0 else None
+            except ValueError:  # sides beyond the float64 range: no float end
+                lo_f = None
+            scale = 1 + abs(lo)
+            lim = self._cache[key] = (
+                lo._mpf_, (lo - tol * scale)._mpf_, (lo - tol_f * scale)._mpf_,
+                (lo + tol * scale)._mpf_, (lo + tol_f * scale)._mpf_, lo_f,
+                ctx.convert(result(lo, dps))._mpf_,
+                f"the feasible domain [{mpmath.nstr(lo, 12)}, 1] of {self!r}")
+        return lim
+
+    def _in_mp(self, ctx, x, dps, want_end=False):
+        """(backend, coefficients, u, v, dU, at_end) in ctx; x equal to the domain end as
+        returned by :meth:`domain` (float or ``dps``) is the end itself."""
+        cf = self._coeffs_ctx(ctx)
+        bk = mp_backend(ctx)
+        lo_r, below, below_f, near, near_f, lo_f, lo_d, allowed = self._mp_limits(ctx, cf, dps)
+        mk = ctx.make_mpf
+        xv = real_input_mp(ctx, x, _X_NAME, allowed)
+        is_float = isinstance(x, (float, np.floating))
+        lo = mk(lo_r)
+        if xv > 1 or xv < mk(below_f if is_float else below):
+            raise ValueError(f"{_X_NAME} = {mpmath.nstr(xv, 12)} outside {allowed}")
+        end = want_end and xv <= lo
+        if want_end and not end and xv < mk(near_f if is_float else near):
+            end = (xv == mk(lo_d) and xv < 1) or (is_float and lo_f is not None
+                                                  and xv == mk(lo_f))
         if xv < lo:
             xv = lo
-        return cf, 1 - xv, 1 + xv
+        return (bk, cf) + _k.slit_inputs(bk, cf, xv) + (_end(cf, end),)
 
     # ----------------------------------------------------------------- public values
     def gbar(self, x, dps=None):
         """cos(beta) at x = cos(alpha) (eq. sp-cos-1 in the stable form of the module doc)."""
-        check_dps(dps)
+        dps = _dps(dps)
         if dps is None:
-            cf, u, v, dU = self._u_float(x)
-            return self._w_float(cf, u, v, dU) - 1.0
+            return self._float_eval(x, _f_gbar)
         with working(dps) as ctx:
-            cf, u, v = self._u_mp(ctx, x, dps)
-            return result(self._w_mp(ctx, cf, u, v) - 1, dps)
+            bk, cf, u, v, dU, end = self._in_mp(ctx, x, dps)
+            return result(_k.w(bk, cf, u, v, dU) - 1, dps)
 
     def gbar_prime(self, x, dps=None):
-        """d cos(beta)/d cos(alpha) (eq:supp-sp-dg; negative; -inf at a q = 0 end)."""
-        check_dps(dps)
+        """d cos(beta)/d cos(alpha) (eq:supp-sp-dg): finite and negative on the domain, with
+        the compact limit of :meth:`slope_at_compact` at x = 1; -inf at the far end x_lo
+        (alpha or gamma = pi, q = 0) except for Moebius slits (finite there)."""
+        dps = _dps(dps)
         if dps is None:
-            cf, u, v, dU = self._u_float(x)
-            return -self._jet_float(cf, u, v, order=1, dU=dU)[1]
+            return self._float_eval(x, _f_gbar_prime, want_end=True)
         with working(dps) as ctx:
-            cf, u, v = self._u_mp(ctx, x, dps)
-            return result(-self._jet_mp(ctx, cf, u, v, order=1)[1], dps)
+            bk, cf, u, v, dU, end = self._in_mp(ctx, x, dps, True)
+            return result(-_k.jet(bk, cf, u, v, dU, 1, end)[1], dps)
 
     def gbar_second(self, x, dps=None):
-        """d^2 cos(beta)/d cos(alpha)^2 (eq:supp-sp-ddg; > 0 for non-parallelograms)."""
-        check_dps(dps)
+        """d^2 cos(beta)/d cos(alpha)^2 (eq:supp-sp-ddg; > 0 for non-parallelograms); +inf
+        at the far end x_lo (alpha or gamma = pi) except for Moebius slits."""
+        dps = _dps(dps)
         if dps is None:
-            cf, u, v, dU = self._u_float(x)
-            return self._jet_float(cf, u, v, order=2, dU=dU)[2]
+            return self._float_eval(x, _f_gbar_second, want_end=True)
         with working(dps) as ctx:
-            cf, u, v = self._u_mp(ctx, x, dps)
-            return result(self._jet_mp(ctx, cf, u, v, order=2)[2], dps)
-
-    @staticmethod
-    def _half_sines(cf, u, v, dU, sqrt):
-        """(sin^2(beta/2), sin^2(delta/2)) from the half-angle products (module doc):
-        sin(beta/2) = (P+ Q1 + P- Q2)/(sin E sqrt(sA sB)),
-        sin(delta/2) = (P- Q1 + P+ Q2)/(sin E sqrt(sC sD)), Q1 = sqrt(p2- p1+),
-        Q2 = sqrt(p2+ p1-): sums of non-negative terms, accurate as beta, delta -> 0.
-        Each factor pair is formed as (direct sum of same-sign terms, product / it).
-        K-scaled; needs u > 0 unless a != d (used only where cos(beta) > 0)."""
-        s_dl, c_dl, s_s1, c_s1, s_s2, c_s2, Kp2, sab, scd = cf.half
-        hp = cf.p / 2
-        S2 = s_dl * s_dl + hp * u
-        S = sqrt(S2)
-        C2 = c_s1 * c_s1 + Kp2 * v
-        C = sqrt(C2)
-        if s_dl >= 0:
-            Pp = S * c_dl + C * s_dl
-            Pm = hp * u / Pp
-        else:
-            Pm = S * c_dl - C * s_dl
-            Pp = hp * u / Pm
-        if c_s1 >= 0:
-            p1p = s_s1 * C + c_s1 * S
-            p1m = hp * v / p1p
-        else:
-            p1m = s_s1 * C - c_s1 * S
-            p1p = hp * v / p1m
-        W = hp * dU  # = m - p u/2, exact near its zero (gamma = pi): dU = Uq - u
-        if c_s2 >= 0:
-            p2p = s_s2 * C + c_s2 * S
-            p2m = W / p2p
-        else:
-            p2m = s_s2 * C - c_s2 * S
-            p2p = W / p2m
-        Q1 = sqrt(p2m * p1p)
-        Q2 = sqrt(p2p * p1m)
-        sE2 = 4 * S2 * C2
-        sb = Pp * Q1 + Pm * Q2
-        sd = Pm * Q1 + Pp * Q2
-        return sb * sb / (sE2 * sab), sd * sd / (sE2 * scd)
+            bk, cf, u, v, dU, end = self._in_mp(ctx, x, dps, True)
+            return result(_k.jet(bk, cf, u, v, dU, 2, end)[2], dps)
 
     def angles(self, x, dps=None):
-        """(alpha, beta, gamma, delta) at x = cos(alpha), each in [0, pi].
-
-        Half-angle forms with atan2 (full relative accuracy near 0 and pi):
-        alpha = 2 atan2(sqrt u, sqrt v), gamma = 2 atan2(sqrt(p u), sqrt(2m - p u)),
-        beta = 2 atan2(sin(beta/2), cos(beta/2)) with cos^2(beta/2) = w/2 and, where
-        cos(beta) > 0, sin^2(beta/2) from :meth:`_half_sines` (Moebius: Q v / D) instead of
-        1 - w/2; delta likewise, cos^2(delta/2) = (w/2) s_a s_b/(s_c s_d).
-        """
-        check_dps(dps)
+        """(alpha, beta, gamma, delta) at x = cos(alpha), each in [0, pi] (half-angle forms
+        with atan2, :func:`numeric.slits.kernel.angles`: full relative accuracy near 0 and
+        pi)."""
+        dps = _dps(dps)
         if dps is None:
-            cf, u, v, dU = self._u_float(x)
-            w = self._w_float(cf, u, v, dU)
-            cb2 = w / 2.0
-            cd2 = np.minimum(cb2 * cf.ratio_bd, 1.0)
-            sb2, sd2 = np.maximum(1.0 - cb2, 0.0), np.maximum(1.0 - cd2, 0.0)
-            if np.any(w > 1.0):
-                if cf.mobius:
-                    hb = cf.h0 * v / (cf.h0 * v + cf.h1 * u)
-                    hd = hb
-                else:
-                    with np.errstate(divide="ignore", invalid="ignore"):
-                        hb, hd = self._half_sines(cf, u, v, dU, np.sqrt)
-                sb2 = np.where(w > 1.0, hb, sb2)
-                sd2 = np.where(cd2 > 0.5, hd, sd2)
-            gam_s = np.maximum(cf.p * dU, 0.0)  # 2m - p u
-            al = 2.0 * np.arctan2(np.sqrt(u), np.sqrt(v))
-            be = 2.0 * np.arctan2(np.sqrt(sb2), np.sqrt(cb2))
-            ga = 2.0 * np.arctan2(np.sqrt(cf.p * u), np.sqrt(gam_s))
-            de = 2.0 * np.arctan2(np.sqrt(sd2), np.sqrt(cd2))
-            if np.ndim(al) == 0:
-                return tuple(float(t) for t in (al, be, ga, de))
-            return (al, be, ga, de)
+            return self._float_eval(x, _f_angles, n_out=4)
         with working(dps) as ctx:
-            cf, u, v = self._u_mp(ctx, x, dps)
-            w = self._w_mp(ctx, cf, u, v)
-            cb2 = w / 2
-            cd2 = min(cb2 * cf.ratio_bd, ctx.one)
-            sb2, sd2 = max(1 - cb2, ctx.zero), max(1 - cd2, ctx.zero)
-            if w > 1 or cd2 > 0.5:
-                if cf.mobius:
-                    hb = hd = cf.h0 * v / (cf.h0 * v + cf.h1 * u)
-                else:
-                    hb, hd = self._half_sines(cf, u, v, cf.Uq - u, ctx.sqrt)
-                if w > 1:
-                    sb2 = hb
-                if cd2 > 0.5:
-                    sd2 = hd
-            gam_s = max(cf.p * (cf.Uq - u), ctx.zero)
-            al = 2 * ctx.atan2(ctx.sqrt(u), ctx.sqrt(v))
-            be = 2 * ctx.atan2(ctx.sqrt(sb2), ctx.sqrt(cb2))
-            ga = 2 * ctx.atan2(ctx.sqrt(cf.p * u), ctx.sqrt(gam_s))
-            de = 2 * ctx.atan2(ctx.sqrt(sd2), ctx.sqrt(cd2))
-            return result((al, be, ga, de), dps)
+            bk, cf, u, v, dU, end = self._in_mp(ctx, x, dps)
+            return result(_k.angles(bk, cf, u, v, dU), dps)
 
     # ----------------------------------------------------------------- inverse
     def gbar_inverse(self, y, dps=None):
@@ -690,16 +476,18 @@ class Slit:
         (alpha_w^2 - qb) u^2 - (4 alpha_w h0 - qb (2 + Uq)) u + (s_a s_c - s_b s_d)^2 = 0;
         its root with alpha_w u >= 2 h0 in (0, U) starts a bracketed Newton solve on the
         (increasing) forward map w(u) in the working precision (Moebius, exactly:
-        u = 2 Q w/(P (2 - w) + Q w)).
+        u = 2 Q w/(P (2 - w) + Q w)).  In the N0-scaled coefficients N0 = 1.
         Returns floats (dps None, scalar) or mpf.
         """
-        check_dps(dps)
+        dps = _dps(dps)
         with working(17 if dps is None else dps) as ctx:
-            cf = self.coefficients(ctx=ctx)
+            bk = mp_backend(ctx)
+            cf = self._coeffs_ctx(ctx)
             lo = 1 - cf.U
-            y_hi = self._w_mp(ctx, cf, cf.U) - 1
+            y_hi = _k.w(bk, cf, cf.U) - 1
+            allowed = f"the range [-1, {mpmath.nstr(y_hi, 12)}] of gbar on the domain"
             yv = real_input_mp(ctx, y, "y = cos(beta)",
-                               f"the range [-1, {mpmath.nstr(y_hi, 12)}] of gbar on the domain")
+                               allowed)
             tol = ctx.mpf(10) ** (-(17 if dps is None else dps)) * 4
             if dps is None or isinstance(y, (float, np.floating)):
                 tol = max(tol, ctx.mpf(2) ** -50)
@@ -710,23 +498,23 @@ class Slit:
             if w == 0:
                 u = ctx.zero
             elif cf.mobius:
-                P, Q = cf.h1, cf.h0
+                P, Q = cf.h1n, cf.h0n
                 u = 2 * Q * w / (P * (2 - w) + Q * w)
             else:
                 guess = None
-                al = cf.N0 / w + cf.h0 - cf.h1
-                A = al * al - cf.qb
-                B = 4 * al * cf.h0 - cf.qb * (2 + cf.Uq)
-                C = 4 * cf.h0 * cf.h0 - 2 * cf.qa
+                al = 1 / w + cf.h0n - cf.h1n
+                A = al * al - cf.qbn
+                B = 4 * al * cf.h0n - cf.qbn * (2 + cf.Uq)
+                C = 4 * cf.h0n * cf.h0n - 2 * cf.qbn * cf.Uq
                 r = ctx.sqrt(max(B * B - 4 * A * C, ctx.zero))
                 for c in ((2 * C / (B + r) if B + r != 0 else None),
                           ((B + r) / (2 * A) if A != 0 else None)):
-                    if c is not None and 0 < c < cf.U and al * c >= 2 * cf.h0:
+                    if c is not None and 0 < c < cf.U and al * c >= 2 * cf.h0n:
                         guess = c
                         break
 
                 def fun(uu):  # w(u) - w: increasing on [0, U]
-                    f0, f1, _ = self._jet_mp(ctx, cf, uu, order=1)
+                    f0, f1, _ = _k.jet(bk, cf, uu, order=1)
                     return f0 - w, f1
                 u = solve_increasing(fun, ctx.zero, cf.U, ctx.mpf(2) ** (-ctx.prec + 4),
                                      ctx=ctx, x0=guess)
@@ -734,3 +522,42 @@ class Slit:
             if dps is None:
                 return float(x)
             return result(x, dps)
+
+
+def _f_gbar(bk, cf, u, v, dU, end):
+    return _k.w(bk, cf, u, v, dU) - bk.one
+
+
+def _f_gbar_prime(bk, cf, u, v, dU, end):
+    return -_k.jet(bk, cf, u, v, dU, 1, end)[1]
+
+
+def _f_gbar_second(bk, cf, u, v, dU, end):
+    return _k.jet(bk, cf, u, v, dU, 2, end)[2]
+
+
+def _f_angles(bk, cf, u, v, dU, end):
+    return _k.angles(bk, cf, u, v, dU)
+
+
+def _end(cf, end):
+    """The at_end argument of the kernel jet: None where it cannot matter."""
+    if cf.mobius or end is None or end is False:
+        return None
+    return end
+
+
+def _raw(v):
+    if isinstance(v, bool) or v is None:
+        return v
+    if isinstance(v, tuple):
+        return tuple(t._mpf_ for t in v)
+    return v._mpf_
+
+
+def _cooked(mk, v):
+    if isinstance(v, bool) or v is None:
+        return v
+    if isinstance(v, tuple) and not isinstance(v[0], int):
+        return tuple(mk(t) for t in v)
+    return mk(v)

@@ -31,12 +31,12 @@ has a square-root singularity -- use ``dps`` there.
 from __future__ import annotations
 
 import math
-from fractions import Fraction
 
 import numpy as np
 
-from numeric.input.precision import check_dps, result, to_ctx, working
-from numeric.input.numbers import real_input_float, real_input_mp
+from numeric.input.numbers import eval_exact, real_input_float, real_input_mp
+from numeric.input.precision import result, working
+from numeric.slits.common import _dps, _exact_arg
 
 __all__ = ["single_spring_energy", "spring_elongation", "alpha1_hat", "spring_state"]
 
@@ -60,12 +60,22 @@ class _Float:
         return float(v)
 
 
+_SIDES = "0 < a, b, c, d with a + b = c + d and (a + b) sqrt(K) < pi"
+_KRANGE = "K >= 0 (one common curvature) with (a + b) sqrt(K) < pi"
+#: cap of the extra digits for nearly flat sheets (K L^2 below 1e-2000 adds no more)
+_MAX_EXTRA = 2000
+
+
 def _unpack(slits, K):
-    """Four (a, b, c, d, K) tuples from Slit-like objects, 5-tuples or 4-tuples + K."""
+    """Four (a, b, c, d, K) tuples of exact numbers (Fraction or SymPy) from Slit-like
+    objects, 5-tuples or 4-tuples + K; ValueError naming the bad entry otherwise."""
+    what = "a sequence of four slits (Slit objects or (a, b, c, d[, K]) tuples)"
+    if slits is None or isinstance(slits, (str, bytes)) or not hasattr(slits, "__iter__"):
+        raise ValueError(f"slits must be {what}, got {slits!r}")
     try:
         items = list(slits)
     except TypeError:
-        raise ValueError("slits must be a sequence of four slits") from None
+        raise ValueError(f"slits must be {what}") from None
     if len(items) != 4:
         raise ValueError(f"a 3x3 tessellation has four slits; got {len(items)}")
     out = []
@@ -74,6 +84,8 @@ def _unpack(slits, K):
             vals = (s.a, s.b, s.c, s.d, s.K)
         else:
             try:
+                if isinstance(s, (str, bytes)):
+                    raise TypeError
                 vals = tuple(s)
             except TypeError:
                 raise ValueError(f"slit {i}: expected a Slit or a tuple (a, b, c, d[, K]), got {s!r}") from None
@@ -83,15 +95,25 @@ def _unpack(slits, K):
                 vals = vals + (K,)
             elif len(vals) != 5:
                 raise ValueError(f"slit {i}: expected (a, b, c, d) or (a, b, c, d, K), got {len(vals)} values")
-        out.append(vals)
+        out.append(tuple(_exact(v, f"slit {i}: " + ("curvature K" if j == 4 else f"side {'abcd'[j]}"),
+                                _KRANGE if j == 4 else _SIDES)
+                         for j, v in enumerate(vals)))
     return out
 
 
+def _exact(v, name, allowed):
+    """The one input rule (numeric.input.numbers): an exact number, or ValueError."""
+    return _exact_arg(v, name, allowed)[0]
+
+
 def _conv(ctx, v):
-    """to_ctx, plus exact Fractions (numeric.slit.Slit stores its sides as Fractions)."""
-    if isinstance(v, Fraction):
-        return ctx.mpf(v.numerator) / v.denominator
-    return to_ctx(ctx, v)
+    """An exact number (Fraction or SymPy, see :func:`_exact`) in ``ctx`` (or float64)."""
+    if ctx is _Float:
+        try:
+            return float(v)
+        except OverflowError:
+            raise ValueError(f"{v} is beyond the float64 range; use dps=...") from None
+    return eval_exact(ctx, v)
 
 
 def _validate(ctx, slits):
@@ -187,6 +209,14 @@ def _state_ctx(ctx, slits, xv):
     if not -1 <= xv <= 1:
         raise ValueError(f"x = cos(beta_1) must lie in [-1, 1], got {xv}")
     geo = _Geo(ctx, K)
+    try:
+        return _state_chain(ctx, geo, conv, K, xv)
+    except ValueError:
+        raise ValueError(f"x = cos(beta_1) = {xv} is outside the feasible domain [-1, c_r] "
+                         "of the loop (an opening angle would exceed pi)") from None
+
+
+def _state_chain(ctx, geo, conv, K, xv):
     beta1 = ctx.acos(xv)
     beta = beta1
     for slit in (conv[3], conv[2], conv[1]):       # g_4 acts first
@@ -211,18 +241,22 @@ def _extra_digits(ctx, slits):
     if K == 0:
         return 0
     L = max(ctx.mpf(v) for s in slits for v in s[:4])
-    return max(0, int(-ctx.log10(K * L * L))) + 5
+    return min(_MAX_EXTRA, max(0, int(-ctx.log10(K * L * L))) + 5)
 
 
 def _evaluate(slits, x, dps, K, keys, k_s=1):
     """The requested quantities; "energy" = (k_s/2) elongation^2 is formed in the working
     context, so no digits are lost to the caller's global precision."""
-    dps = check_dps(dps)
+    dps = _dps(dps)
     slits = _unpack(slits, K)
     if dps is None:
         st = _state_ctx(_Float, slits, float(real_input_float(x, "x = cos(beta_1)", "[-1, 1]")))
-        st["energy"] = float(k_s) * st["elongation"] ** 2 / 2
-        return tuple(st[k] for k in keys)
+        st["energy"] = _conv(_Float, k_s) * st["elongation"] ** 2 / 2
+        out = tuple(st[k] for k in keys)
+        if not all(math.isfinite(v) for v in out):
+            raise ValueError("the result is beyond the float64 range (huge k_s or sides); "
+                             "use dps=...")
+        return out
     with working(dps) as ctx:
         ctx.prec += int(3.33 * _extra_digits(ctx, [[_conv(ctx, v) for v in s] for s in slits]))
         st = _state_ctx(ctx, slits, real_input_mp(ctx, x, "x = cos(beta_1)", "[-1, 1]"))
@@ -254,12 +288,9 @@ def single_spring_energy(slits, x, dps=None, k_s=1, *, K=None):
     >>> round(single_spring_energy(sl, 0.0, K=0.0), 12)   # planar parallelograms: floppy
     0.0
     """
-    try:
-        ok = float(k_s) > 0
-    except (TypeError, ValueError):
-        raise ValueError(f"k_s must be a positive number, got {k_s!r}") from None
-    if not ok:
-        raise ValueError(f"k_s must be > 0, got {k_s}")
+    k_s = _exact(k_s, "spring stiffness k_s", "k_s > 0")
+    if not k_s > 0:
+        raise ValueError(f"spring stiffness k_s must be > 0, got {k_s}")
     return _map_x(lambda v: _evaluate(slits, v, dps, K, ("energy",), k_s)[0], x, dps)
 
 

@@ -1,42 +1,42 @@
-"""``sqk bench``: time per evaluation of the loop function against the digits it achieves.
+"""``sqk bench``: time per evaluation of the loop function against the digits it achieves,
+plus the pattern and energy benchmarks; :func:`collect` measures, :func:`format_report`
+prints (the command line is :mod:`numeric.tools.bench_cli`).
 
-Modes measured on one fixed, generic 3x3 loop (four non-parallelogram slits on K = 1 with a
-second compatible state, so the whole feasible domain [-1, c_r] is exercised):
+Loop modes, on one fixed, generic 3x3 loop (four non-parallelogram slits on K = 1 with a
+second compatible state, so the whole feasible domain [-1, c_r] is exercised; eq:sp-comp):
 
-* ``float64 vector`` -- :class:`numeric.loop.Loop` on a numpy array of 10**6 points
-  (time per element);
+* ``float64 vector`` -- :class:`numeric.slits.loop.Loop` on a numpy array of 10**6 points
+  (quick: 10**4), time per element;
 * ``float64 scalar`` -- one Python float at a time;
-* ``mpmath`` at 15, 30, 50, 100, 300 and 1000 digits (``dps``).
+* ``mpmath`` at 15, 30, 50, 100, 300 and 1000 digits (``dps``; quick: 15 and 50).
 
 "Digits achieved" is ``-log10`` of the worst absolute error (|g| <= 1) on a subset of the
-points against the *independent* reference (:mod:`numeric.slits.reference`: the void built from 3D
-vectors and its angle measured, chained through the four slits) at ``dps + 20`` digits
-(float64 modes: 40 digits).  Timings are wall-clock, best of a few repeats; they are
-printed and written to JSON, never asserted.
+points against the *independent* reference (:mod:`numeric.slits.reference`: the void built
+from 3D vectors and its angle measured, chained through the four slits) at ``dps + 20``
+digits (float64 modes: 40 digits).
 
-Optional row groups from other modules are appended when importable: ``numeric.tools.bench_pattern``
-and ``numeric.tools.bench_energy``, each exposing ``rows(quick: bool) -> list[dict]``.
-
-Usage: ``sqk bench [--json FILE] [--quick]`` (default JSON file ``sqk-bench.json``).
+Every timing is repeated (5 runs, fewer when a row's time budget is spent, at least 3) with
+BLAS pinned to one thread, and reported as the median and the spread ``[min, max]``
+(:mod:`numeric.tools.bench_timing`); the report records the machine (CPU, cores, load, BLAS
+library and threads, versions).  Timings are printed and returned, never asserted.
+The pattern rows come from :mod:`numeric.tools.bench_pattern`, the energy rows from
+:mod:`numeric.tools.bench_energy`.
 """
 from __future__ import annotations
 
-import argparse
-import importlib
-import json
 import math
-import os
-import platform
-import sys
-import time
 
 import mpmath
 import numpy as np
 
 from numeric.input.precision import result, to_ctx, working
 from numeric.slits import reference as _ref
+from numeric.tools import bench_energy, bench_pattern
+from numeric.tools.bench_timing import fmt_time, fmt_timing, machine_info, per_unit, timed
 
-__all__ = ["main", "loop_rows", "machine_info", "BENCH_SLITS", "BENCH_K"]
+__all__ = ["collect", "format_report", "loop_rows", "machine_info", "format_loop_table",
+           "format_generic_table", "BENCH_SLITS", "BENCH_K", "MP_DIGITS", "QUICK_MP_DIGITS",
+           "CORNER", "OPTIONAL_GROUPS"]
 
 #: The benchmark loop (slits C1..C4 as (a, b, c, d), a + b = c + d exactly in binary).
 #: Each slit is a perturbed parallelogram; the loop has the compatible states -1 and one
@@ -51,34 +51,6 @@ BENCH_K = 1.0
 
 MP_DIGITS = (15, 30, 50, 100, 300, 1000)
 QUICK_MP_DIGITS = (15, 50)
-
-
-def machine_info():
-    """CPU model, cores and library versions (for the table header and JSON)."""
-    cpu = platform.processor() or "unknown"
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.lower().startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    try:
-        import sympy
-        sympy_version = sympy.__version__
-    except ImportError:  # pragma: no cover
-        sympy_version = None
-    return {
-        "cpu": cpu,
-        "cores": os.cpu_count(),
-        "platform": platform.platform(),
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "mpmath": mpmath.__version__,
-        "mpmath_backend": mpmath.libmp.BACKEND,
-        "sympy": sympy_version,
-    }
 
 
 def _loop():
@@ -128,19 +100,20 @@ def _digits(values, xs, ref_dps, cr):
     return dig(worst["all"]), dig(worst["interior"]), mpmath.nstr(worst["all"], 3)
 
 
-def _time(fn, min_seconds, max_repeats=5):
-    """Best wall time of ``fn()`` over repeats lasting at least ``min_seconds`` in total."""
-    best, total, k = math.inf, 0.0, 0
-    while k < max_repeats and (k == 0 or total < min_seconds):
-        t0 = time.perf_counter()
-        fn()
-        dt = time.perf_counter() - t0
-        best, total, k = min(best, dt), total + dt, k + 1
-    return best
+
+def _mode_row(mode, dps, n, stats, digits):
+    d, di, err = digits
+    per = per_unit(stats, n)
+    return dict(mode=mode, dps=dps, points=n, digits=d, digits_interior=di, max_error=err,
+                median=per["median"], spread=per["spread"], repeats=per["repeats"],
+                cpu_median=per["cpu_median"], evals_per_second=n / stats["median"])
 
 
 def loop_rows(quick=False, progress=None):
-    """The loop-function benchmark: one dict per mode."""
+    """The loop-function benchmark: ``(rows, meta)``, one row per mode with the time per
+    evaluation (``median``, ``spread = [min, max]`` seconds, ``repeats``), the digits achieved
+    (all points / interior) and ``evals_per_second`` (from the median); ``progress(row)`` is
+    called after each mode."""
     loop = _loop()
     cr = float(loop.domain()[1])
     rows = []
@@ -149,47 +122,33 @@ def loop_rows(quick=False, progress=None):
     xs_vec = _points(cr, n_vec)
     check_idx = np.linspace(0, n_vec - 1, n_check).astype(int)
     xs_check = [float(xs_vec[i]) for i in check_idx]
+    repeats, budget = (3, 0.5) if quick else (5, 5.0)
 
-    out = {}
-    t = _time(lambda: out.__setitem__("v", loop(xs_vec)), 0.2 if quick else 1.0, 3)
-    d, di, err = _digits([float(out["v"][i]) for i in check_idx], xs_check, 40, cr)
-    rows.append(dict(mode="float64 vector", dps=None, points=n_vec, digits=d,
-                     digits_interior=di, max_error=err, seconds_per_eval=t / n_vec,
-                     evals_per_second=n_vec / t))
+    loop(xs_vec[:100])  # warm-up (imports, first-call caches), untimed
+    st, vals = timed(lambda: loop(xs_vec), repeats, budget)
+    dig = _digits([float(vals[i]) for i in check_idx], xs_check, 40, cr)
+    rows.append(_mode_row("float64 vector", None, n_vec, st, dig))
     if progress:
         progress(rows[-1])
 
     n_sc = 2_000 if quick else 20_000
     xs_sc = [float(v) for v in _points(cr, n_sc)]
-
-    def scalar():
-        for x in xs_sc:
-            loop(x)
-    t = _time(scalar, 0.2 if quick else 1.0, 3)
-    vals = [loop(x) for x in xs_check]
-    d, di, err = _digits(vals, xs_check, 40, cr)
-    rows.append(dict(mode="float64 scalar", dps=None, points=n_sc, digits=d,
-                     digits_interior=di, max_error=err, seconds_per_eval=t / n_sc,
-                     evals_per_second=n_sc / t))
+    st, _ = timed(lambda: [loop(x) for x in xs_sc], repeats, budget)
+    dig = _digits([loop(x) for x in xs_check], xs_check, 40, cr)
+    rows.append(_mode_row("float64 scalar", None, n_sc, st, dig))
     if progress:
         progress(rows[-1])
 
     for dps in (QUICK_MP_DIGITS if quick else MP_DIGITS):
-        # fewer points at high precision; time budget ~0.5-2 s per mode
+        # fewer points at high precision: about 0.1-1 s per run
         n_mp = max(20, int((200 if quick else 2000) / (1 + dps / 30)))
         xs_mp = [float(v) for v in _points(cr, n_mp)]
-
-        def mp_eval(xs=xs_mp, dps=dps):
-            for x in xs:
-                loop(x, dps=dps)
-        t = _time(mp_eval, 0.1 if quick else 1.0, 2 if quick else 3)
+        st, _ = timed(lambda xs=xs_mp, dps=dps: [loop(x, dps=dps) for x in xs],
+                      repeats, budget)
         nd = 3 if dps >= 300 else (4 if quick else 8)
         sub = [xs_check[i] for i in np.linspace(0, len(xs_check) - 1, nd).astype(int)]
-        vals = [loop(x, dps=dps) for x in sub]
-        d, di, err = _digits(vals, sub, dps + 20, cr)
-        rows.append(dict(mode="mpmath", dps=dps, points=n_mp, digits=d, digits_interior=di,
-                         max_error=err, seconds_per_eval=t / n_mp,
-                         evals_per_second=n_mp / t))
+        dig = _digits([loop(x, dps=dps) for x in sub], sub, dps + 20, cr)
+        rows.append(_mode_row("mpmath", dps, n_mp, st, dig))
         if progress:
             progress(rows[-1])
     meta = {"c_r": cr, "compatible_states": [float(v) for v in loop.compatible_states()],
@@ -198,46 +157,56 @@ def loop_rows(quick=False, progress=None):
     return rows, meta
 
 
-def _fmt_time(s):
-    if s is None:
-        return "-"
-    for unit, scale in (("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("ns", 1e-9)):
-        if s >= scale:
-            return f"{s / scale:.3g} {unit}"
-    return f"{s:.3g} s"
-
-
 def format_loop_table(rows):
-    head = f"{'mode':16s} {'dps':>5s} {'points':>8s} {'digits':>7s} {'interior':>8s} " \
-           f"{'max error':>10s} {'time/eval':>10s} {'evals/s':>11s}"
+    """The loop table: mode, digits (all / interior), worst error, wall time per evaluation
+    as median [min-max] x repeats, median process CPU time per evaluation, evaluations per
+    second (from the wall median)."""
+    head = (f"{'mode':16s} {'dps':>5s} {'points':>8s} {'digits':>7s} {'interior':>8s} "
+            f"{'max error':>10s} {'time/eval: median [min-max] xN':>34s} {'cpu/eval':>9s} "
+            f"{'evals/s':>10s}")
     lines = [head, "-" * len(head)]
     for r in rows:
         req = "f64" if r["dps"] is None else str(r["dps"])
         lines.append(f"{r['mode']:16s} {req:>5s} {r['points']:8d} {r['digits']:7.1f} "
                      f"{r['digits_interior']:8.1f} {r['max_error']:>10s} "
-                     f"{_fmt_time(r['seconds_per_eval']):>10s} {r['evals_per_second']:11.4g}")
+                     f"{fmt_timing(r):>34s} {fmt_time(r.get('cpu_median')):>9s} "
+                     f"{r['evals_per_second']:10.4g}")
     return "\n".join(lines)
 
 
+def _cell(key, v):
+    if v is None:
+        return "-"
+    if key in ("median", "per_step", "seconds", "cpu_median"):
+        return fmt_time(v)
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    if isinstance(v, (list, tuple)) and v and all(isinstance(t, float) for t in v):
+        if key == "speedup_range":
+            return f"{v[0]:.3g}-{v[-1]:.3g}"
+        return "[" + ", ".join(f"{t:.4g}" for t in v) + "]"
+    return str(v)
+
+
 def format_generic_table(rows):
-    """A table of arbitrary dict rows (columns = union of keys, in first-seen order)."""
+    """A table of dict rows (columns = union of keys, in first-seen order); a timed row's
+    ``median``, ``spread``, ``repeats`` are printed as one column ``median [min-max] xN``
+    (wall clock) and ``cpu_median`` as ``cpu``."""
     if not rows:
         return "(no rows)"
     cols = []
     for r in rows:
         for k in r:
+            if k in ("spread", "repeats"):
+                continue
             if k not in cols:
                 cols.append(k)
-
-    def cell(v):
-        if v is None:
-            return "-"
-        if isinstance(v, float):
-            return f"{v:.4g}"
-        return str(v)
-    cells = [[cell(r.get(c)) for c in cols] for r in rows]
-    widths = [max(len(c), *(len(row[i]) for row in cells)) for i, c in enumerate(cols)]
-    lines = [" ".join(c.rjust(w) for c, w in zip(cols, widths)),
+    names = {"median": "median [min-max] xN", "cpu_median": "cpu"}
+    cells = [[(fmt_timing(r) if c == "median" and "spread" in r else _cell(c, r.get(c)))
+              for c in cols] for r in rows]
+    heads = [names.get(c, c) for c in cols]
+    widths = [max(len(h), *(len(row[i]) for row in cells)) for i, h in enumerate(heads)]
+    lines = [" ".join(h.rjust(w) for h, w in zip(heads, widths)),
              " ".join("-" * w for w in widths)]
     lines += [" ".join(v.rjust(w) for v, w in zip(row, widths)) for row in cells]
     return "\n".join(lines)
@@ -249,7 +218,7 @@ def _jsonable(v):
     if isinstance(v, (list, tuple)):
         return [_jsonable(x) for x in v]
     if isinstance(v, (np.floating, np.integer)):
-        return v.item()
+        v = v.item()
     if isinstance(v, float) and not math.isfinite(v):
         return str(v)
     if hasattr(v, "_mpf_"):
@@ -257,75 +226,88 @@ def _jsonable(v):
     return v
 
 
-OPTIONAL_GROUPS = (("pattern", "numeric.tools.bench_pattern"), ("energy", "numeric.tools.bench_energy"))
+#: The row groups after the loop table: (report key, module with ``rows(quick)``).
+OPTIONAL_GROUPS = (("pattern", "numeric.tools.bench_pattern"),
+                   ("energy", "numeric.tools.bench_energy"))
+_GROUPS = {"pattern": bench_pattern, "energy": bench_energy}
 
 
-def _parser():
-    p = argparse.ArgumentParser(prog="sqk bench", description=__doc__.split("\n\n")[0])
-    p.add_argument("--json", metavar="FILE", default="sqk-bench.json",
-                   help="JSON output file (default sqk-bench.json)")
-    p.add_argument("--quick", action="store_true", help="fast smoke run (fewer points and digits)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    return p
+def collect(quick=False, progress=None):
+    """Run every benchmark and return the whole report (JSON-able): ``machine``
+    (:func:`numeric.tools.bench_timing.machine_info`), ``quick``, ``loop`` (``meta``, ``rows``),
+    ``pattern`` and ``energy`` (lists of rows; ``{"error": ...}`` if a group raised).
+    ``progress(i, n, label)`` is called after each loop mode and each group."""
+    if not isinstance(quick, bool):
+        raise ValueError(f"quick must be True or False, got {quick!r}")
+    if progress is not None and not callable(progress):
+        raise ValueError("progress must be None or a callable progress(i, n, label)")
+    n = 2 + len(QUICK_MP_DIGITS if quick else MP_DIGITS) + len(OPTIONAL_GROUPS)
+    done = [0]
 
+    def step(label):
+        done[0] += 1
+        if progress:
+            progress(done[0], n, label)
 
-def main(argv=None):
-    args = _parser().parse_args(argv)
-    info = machine_info()
-    print("sqk bench" + (" --quick" if args.quick else ""))
-    print(f"machine: {info['cpu']} ({info['cores']} cores), {info['platform']}")
-    print(f"python {info['python']}, numpy {info['numpy']}, mpmath {info['mpmath']} "
-          f"(backend {info['mpmath_backend']}), sympy {info['sympy']}")
-    total = 2 + len(QUICK_MP_DIGITS if args.quick else MP_DIGITS)
-    bar = None
-    if not args.no_progress and sys.stderr.isatty():
+    report = {"machine": machine_info(), "quick": quick}
+    rows, meta = loop_rows(quick, lambda row: step(
+        row["mode"] + ("" if row["dps"] is None else f" {row['dps']}")))
+    report["loop"] = {"meta": meta, "rows": rows}
+    for name, _ in OPTIONAL_GROUPS:
         try:
-            from tqdm import tqdm
-            bar = tqdm(total=total, desc="loop modes", file=sys.stderr, leave=False)
-        except ImportError:  # pragma: no cover
-            bar = None
-
-    def progress(row):
-        if bar is not None:
-            bar.update(1)
-            bar.set_postfix_str(row["mode"] + ("" if row["dps"] is None else f" {row['dps']}"))
-
-    try:
-        rows, meta = loop_rows(args.quick, progress)
-    finally:
-        if bar is not None:
-            bar.close()
-    print(f"\nloop function g = g1 o g2 o g3 o g4 (eq:sp-comp), K = {BENCH_K}, slits {BENCH_SLITS}")
-    print(f"domain [-1, c_r = {meta['c_r']:.12g}], compatible states {meta['compatible_states']}")
-    print("digits: -log10(worst |error|) vs numeric.slits.reference (3D vectors) at dps + 20 "
-          f"(float64: 40) on {meta['check_points']} points clustered at both ends "
-          f"(closest to c_r: {meta['closest_to_c_r']:.1e});")
-    print(f"interior: the same without points within {CORNER:g} (relative) of c_r, where g has "
-          "a square-root branch point\n")
-    print(format_loop_table(rows))
-    report = {"machine": info, "quick": args.quick, "loop": {"meta": meta, "rows": rows}}
-    for name, module in OPTIONAL_GROUPS:
-        try:
-            mod = importlib.import_module(module)
-        except ImportError:
-            print(f"\n[{name}] {module} not available")
-            report[name] = None
-            continue
-        try:
-            extra = list(mod.rows(args.quick))
-        except Exception as exc:  # noqa: BLE001 -- another module's failure is reported, not fatal
-            print(f"\n[{name}] {module}.rows failed: {type(exc).__name__}: {exc}")
+            report[name] = list(_GROUPS[name].rows(quick))
+        except Exception as exc:  # noqa: BLE001 -- a failing group is reported, not fatal
             report[name] = {"error": f"{type(exc).__name__}: {exc}"}
-            continue
-        print(f"\n[{name}] {module}")
-        print(format_generic_table(extra))
-        report[name] = extra
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(_jsonable(report), fh, indent=2)
-        print(f"\nwrote {args.json}")
-    return 0
+        step(name)
+    report["machine"]["load_average_end"] = machine_info()["load_average"]
+    return _jsonable(report)
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def _machine_lines(info):
+    blas = ", ".join(f"{b['library']} {b['version']} ({b['threads']} threads by default)"
+                     for b in info.get("blas") or []) or "unknown"
+    return [f"machine: {info['cpu']} ({info['cores']} cores), {info['platform']}, "
+            f"load average {info.get('load_average')} at the start, "
+            f"{info.get('load_average_end')} at the end",
+            f"python {info['python']}, numpy {info['numpy']}, scipy {info.get('scipy')}, "
+            f"mpmath {info['mpmath']} (backend {info['mpmath_backend']}), sympy {info['sympy']}",
+            f"BLAS: {blas}; timed sections: {info.get('timed_blas_threads')}",
+            "times: wall clock, median [min-max] over xN repeats, and the median process CPU "
+            "time (cpu), which a loaded machine inflates less; never asserted"]
+
+
+def format_report(report):
+    """The text ``sqk bench`` prints for a :func:`collect` report."""
+    meta = report["loop"]["meta"]
+    lines = ["sqk bench" + (" --quick" if report["quick"] else "")]
+    lines += _machine_lines(report["machine"])
+    lines += ["", f"loop function g = g1 o g2 o g3 o g4 (eq:sp-comp), K = {BENCH_K}, "
+              f"slits {BENCH_SLITS}",
+              f"domain [-1, c_r = {meta['c_r']:.12g}], compatible states "
+              f"{meta['compatible_states']}",
+              "digits: -log10(worst |error|) vs numeric.slits.reference (3D vectors) at dps + 20 "
+              f"(float64: 40) on {meta['check_points']} points clustered at both ends "
+              f"(closest to c_r: {meta['closest_to_c_r']:.1e});",
+              f"interior: the same without points within {CORNER:g} (relative) of c_r, where g "
+              "has a square-root branch point", "",
+              format_loop_table(report["loop"]["rows"])]
+    notes = {
+        "pattern": ["sparse Newton and dense baseline: the same equations from the same start "
+                    "(the K = 0 solution); speedup = median dense / median sparse "
+                    "(range: min/max over the repeats)",
+                    "fit: exponent p of median time ~ unknowns^p over the sizes named (wall "
+                    "clock; exponent_cpu: CPU time)"],
+        "energy": ["Newton, first steps and SLSQP baseline: the same first steps of the same "
+                   "5x5 path; speedup = median SLSQP / median Newton over those steps"],
+    }
+    for name, module in OPTIONAL_GROUPS:
+        extra = report.get(name)
+        if extra is None:
+            lines.append(f"\n[{name}] {module} not available")
+        elif isinstance(extra, dict):
+            lines.append(f"\n[{name}] {module}.rows failed: {extra['error']}")
+        else:
+            lines.append(f"\n[{name}] {module}")
+            lines.append(format_generic_table(extra))
+            lines += [f"  {n}" for n in notes[name]]
+    return "\n".join(lines)

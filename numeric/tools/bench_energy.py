@@ -1,20 +1,25 @@
 """Benchmark rows for ``sqk bench``: energy along the deployment path (numeric.patterns.energy).
 
-``rows(quick)`` returns one dict per measurement (wall-clock seconds, reported, never
-asserted):
+The shells are the n x n patterns of Fig. 3 (side pi/3, K = 1, k^b = k^d = 0.4) and the path
+is cos(omega) on the equally spaced grid ``linspace(-1, 1, steps + 1)``.  ``rows(quick)``
+returns one dict per measurement, each timed ``repeats`` times with BLAS pinned to one thread
+(:mod:`numeric.tools.bench_timing`) and reported as ``median`` and ``spread = [min, max]``
+seconds for the whole row, plus ``per_step`` (median / steps); reported, never asserted:
 
-* ``task="energy path"``: :func:`numeric.energy.energy_path` (Riemannian Newton / SQP with
-  analytic gradient and sparse Hessian, continuation) on the 5 x 5 shell of Fig. 3
-  (side pi/3, K = 1, k^b = k^d = 0.4) with 100 steps, and on a 12 x 12 shell (same side and
-  ratios) with 50 steps (quick: only the first 25 of them, cos(omega) <= 0).
-* ``task="SLSQP baseline"``: the same 5 x 5 path solved as in the SM (eq:supp-pl-opt-energy):
-  spherical coordinates of every vertex, three of them fixed, the equality constraint
-  ``eta = cos(omega)``, ``scipy.optimize.minimize(method="SLSQP")`` with finite-difference
-  gradients, each step warm-started from the previous one (the first from the same
-  kinematic start as the Newton path).  Fewer steps are timed (quick: 1, full: 5) and the
-  time is scaled per step.  ``max_rel_dE`` is the largest relative difference of its
-  energies from the Newton path at the same cos(omega); ``speedup`` = baseline seconds per
-  step / Newton seconds per step.
+* ``task="energy path"``: :func:`numeric.patterns.energy.energy_path` (Riemannian Newton /
+  SQP with analytic gradient and sparse Hessian, continuation from the compact state) on the
+  5 x 5 shell over the whole 100-step path, and on a 12 x 12 shell over 50 steps (quick: its
+  first 10 steps).
+* ``task="Newton, first steps"`` and ``task="SLSQP baseline"``: the *same* first ``k`` steps
+  of the 5 x 5 path (k = 5, quick: 1), cos(omega) = the grid values after -1.  Newton is
+  :func:`energy_path` on exactly these values (it starts at the compact state); the baseline
+  (:func:`slsqp_path`) is the SM's formulation (eq:supp-pl-opt-energy): spherical coordinates
+  of every vertex, three of them fixed, the equality constraint ``eta = cos(omega)``,
+  ``scipy.optimize.minimize(method="SLSQP")`` with finite-difference gradients, the first
+  step from the kinematic start and each next one warm-started from the previous.
+  ``speedup`` = median SLSQP / median Newton over these same steps (``speedup_range`` from
+  the spreads, ``speedup_cpu`` from the median process CPU times); ``max_rel_dE`` = the
+  largest relative difference of SLSQP's energies from Newton's at the same cos(omega).
 """
 from __future__ import annotations
 
@@ -22,6 +27,8 @@ import math
 import time
 
 import numpy as np
+
+from numeric.tools.bench_timing import timed
 
 __all__ = ["rows", "slsqp_path"]
 
@@ -35,7 +42,9 @@ def _shell(n, K=1.0):
 def slsqp_path(model, cos_list, start=None, ftol=1e-12, maxiter=300):
     """The baseline: SLSQP with finite-difference gradients in spherical coordinates.
 
-    Returns (energies, seconds).  ``start``: vertex positions for the first step.
+    Returns ``(energies, seconds)``: the energies at ``cos_list`` (increasing cos(omega) in
+    (-1, 1]) and the wall time of the steps.
+    ``start``: vertex positions for the first step (default: the model's undeployed ones).
     """
     from scipy.optimize import minimize
 
@@ -51,7 +60,6 @@ def slsqp_path(model, cos_list, start=None, ftol=1e-12, maxiter=300):
                                     np.sin(lat)])
 
     # fixed: phi, theta of the apex and phi of y_{1,2}  (three coordinates, as in the SM)
-    phi0, lat0 = to_angles(Y)
     fixed_phi = np.zeros(model.V, bool)
     fixed_lat = np.zeros(model.V, bool)
     fixed_phi[[model.x1, model.f2]] = True
@@ -75,52 +83,58 @@ def slsqp_path(model, cos_list, start=None, ftol=1e-12, maxiter=300):
         res = minimize(fun, z0, method="SLSQP", constraints=[cons],
                        options=dict(ftol=ftol, maxiter=maxiter))
         Y = unpack(res.x, phi, lat)
-        energies.append(model.energy(Y))
+        energies.append(float(model.energy(Y)))
     return energies, time.perf_counter() - t0
 
 
+def _path_row(model, cos, size, steps, repeats, budget, **extra):
+    from numeric.patterns.energy import energy_path
+
+    st, rec = timed(lambda: energy_path(model, cos, configurations=False, progress=False),
+                    repeats, budget)
+    return dict(task="energy path", size=size, steps=steps, unknowns=2 * model.V - 3, **st,
+                per_step=st["median"] / steps,
+                barrier=max(float(r.energy) for r in rec),
+                max_stationarity=max(float(r.stationarity) for r in rec), **extra), rec
+
+
 def rows(quick: bool = False) -> list[dict]:
+    """The energy benchmark rows (see the module docstring)."""
     from numeric.patterns.energy import SpringModel, energy_path
 
     out = []
-    steps5 = 100
-    steps12 = 50
-    tess5 = _shell(5)
-    m5 = SpringModel.from_tessellation(tess5)
-    cos5 = list(np.linspace(-1, 1, steps5 + 1))
-    t0 = time.perf_counter()
-    rec5 = energy_path(m5, cos5, configurations=False, progress=False)
-    t5 = time.perf_counter() - t0
-    out.append(dict(task="energy path", size="5x5", steps=steps5, unknowns=2 * m5.V - 3,
-                    seconds=t5, per_step=t5 / steps5,
-                    barrier=max(float(r.energy) for r in rec5),
-                    max_stationarity=max(float(r.stationarity) for r in rec5)))
+    m5 = SpringModel.from_tessellation(_shell(5))
+    cos5 = list(np.linspace(-1, 1, 101))
+    energy_path(m5, cos5[:3], configurations=False, progress=False)  # warm-up, untimed
+    row, _ = _path_row(m5, cos5, "5x5", 100, 3 if quick else 5, 5.0 if quick else 10.0)
+    out.append(row)
 
-    tess12 = _shell(12)
-    m12 = SpringModel.from_tessellation(tess12)
-    t0 = time.perf_counter()
-    cos12 = list(np.linspace(-1, 1, steps12 + 1))
-    if quick:
-        cos12 = cos12[:steps12 // 2 + 1]       # same step size, first half of the path
-    rec12 = energy_path(m12, cos12, configurations=False, progress=False)
-    t12 = time.perf_counter() - t0
-    n12 = len(cos12) - 1
-    out.append(dict(task="energy path", size="12x12", steps=n12, unknowns=2 * m12.V - 3,
-                    seconds=t12, per_step=t12 / n12, jumps=len(m12.jumps),
-                    barrier=max(float(r.energy) for r in rec12),
-                    max_stationarity=max(float(r.stationarity) for r in rec12)))
+    m12 = SpringModel.from_tessellation(_shell(12))
+    cos12 = list(np.linspace(-1, 1, 51))
+    n12 = 10 if quick else 50
+    row, _ = _path_row(m12, cos12[:n12 + 1], "12x12", n12, 3,
+                       None if quick else 20.0)
+    row["jumps"] = len(m12.jumps)
+    out.append(row)
 
-    nb = 1 if quick else 5
-    cos_b = cos5[1:nb + 1]
-    start = m5.kinematic_start(math.pi - math.acos(cos_b[0]))
-    Eb, tb = slsqp_path(m5, cos_b, start=start)
-    ref = {round(float(r.cos_omega), 12): float(r.energy) for r in rec5}
-    rel = max(abs(e - ref[round(float(c), 12)]) / ref[round(float(c), 12)]
-              for c, e in zip(cos_b, Eb))
-    per_b = tb / nb
-    out.append(dict(task="SLSQP baseline", size="5x5", steps=nb, unknowns=2 * m5.V - 3,
-                    seconds=tb, per_step=per_b, max_rel_dE=rel,
-                    speedup=per_b / (t5 / steps5)))
+    k = 1 if quick else 5
+    cos_k = cos5[1:k + 1]
+    span = f"{cos_k[0]:.2f} .. {cos_k[-1]:.2f}"
+    nt, rec = timed(lambda: energy_path(m5, cos_k, configurations=False, progress=False),
+                    3 if quick else 5, 2.0 if quick else 5.0)
+    out.append(dict(task="Newton, first steps", size="5x5", steps=k, cos_omega=span,
+                    unknowns=2 * m5.V - 3, **nt, per_step=nt["median"] / k))
+    newton_E = [float(r.energy) for r in rec]
+    start = m5.kinematic_start(math.pi - math.acos(cos_k[0]))
+    st, (Eb, _) = timed(lambda: slsqp_path(m5, cos_k, start=start), 1 if quick else 3,
+                   None if quick else 30.0)
+    rel = max(abs(e - n) / abs(n) for e, n in zip(Eb, newton_E))
+    out.append(dict(task="SLSQP baseline", size="5x5", steps=k, cos_omega=span,
+                    unknowns=2 * m5.V - 3, **st, per_step=st["median"] / k, max_rel_dE=rel,
+                    speedup=st["median"] / nt["median"],
+                    speedup_cpu=st["cpu_median"] / nt["cpu_median"],
+                    speedup_range=[st["spread"][0] / nt["spread"][1],
+                                   st["spread"][1] / nt["spread"][0]]))
     return out
 
 

@@ -12,35 +12,60 @@ All numbers are parsed by :mod:`numeric.input.parse` (safe grammar: ``pi/3``, ``
 """
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import math
 import sys
 import time
 
-from numeric.input.parse import ExpressionError, parse_list, parse_number
+from numeric.tools.args import (CommandError, Parser, add_quiet, dps, guard, integer,
+                                output_path, progress_bar, real, real_list, with_progress)
 
 __all__ = ["main", "build_parser", "compute_curves"]
 
 
-def build_parser():
-    p = argparse.ArgumentParser(prog="sqk energy", description=__doc__.split("\n")[0])
-    p.add_argument("--M", type=int, default=5, help="panel columns (>= 3)")
-    p.add_argument("--N", type=int, default=5, help="panel rows (>= 3)")
-    p.add_argument("--side", default="pi/3", help="side length of the square (expression)")
-    p.add_argument("--K", default="1", help="Gaussian curvature(s), comma-separated")
-    p.add_argument("--kb", default="0.4", help="cut ratio k^b")
-    p.add_argument("--kd", default=None, help="cut ratio k^d (default: = kb)")
-    p.add_argument("--design", default=None,
-                   help="comma-separated cos(omega*): design patterns compatible there (Fig. S7)")
-    p.add_argument("--steps", type=int, default=40, help="number of cos(omega) steps on [-1, 1]")
-    p.add_argument("--model", default="multispring", choices=["multispring", "single-spring"])
-    p.add_argument("--dps", type=int, default=None, help="mpmath digits for the polish")
-    p.add_argument("--csv", default=None, help="write the curves to this CSV file")
-    p.add_argument("--json", default=None, help="write records and configurations to JSON")
-    p.add_argument("--png", default=None, help="plot the curves to this PNG file")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+EXAMPLES = (
+    "sqk energy --M 5 --N 5 --side pi/3 --K 1,0.7,0.4,0 --kb 0.4 --steps 40 --png e.png",
+    "sqk energy --M 3 --N 3 --side pi/3 --kb 0.4 --design 0,1/2 --csv e.csv --json e.json",
+    "sqk energy --M 3 --N 3 --model single-spring --steps 20",
+)
+
+
+def build_parser(prog="sqk energy"):
+    """The argument parser of ``sqk energy``."""
+    p = Parser(prog, "Elastic energy along the deployment path cos(omega) = -1 .. 1 (SM Sec. VI, "
+               "main-text Fig. 3): one curve per value of --K and per --design value. Prints "
+               "the curves and their barriers; writes CSV (one row per state), JSON (records "
+               "with the configurations) and a PNG plot when asked. Numbers use the safe "
+               "grammar (pi/3, 1/sqrt(2)).", EXAMPLES)
+    p.add_argument("--M", type=integer(2, 500), default=5,
+                   help="panel columns, 2 to 500 (single-spring: 3; --design: >= 3)")
+    p.add_argument("--N", type=integer(2, 500), default=5,
+                   help="panel rows, 2 to 500 (single-spring: 3; --design: >= 3)")
+    p.add_argument("--side", type=real(0, None, lo_open=True), default="pi/3",
+                   help="side length of the square, > 0 with side*sqrt(K) < pi/2")
+    p.add_argument("--K", type=real_list(0, 1e12), default="1",
+                   help="Gaussian curvature(s) >= 0, comma-separated: one curve each")
+    p.add_argument("--kb", type=real_list(0, 1, True, True), default="0.4",
+                   help="cut ratio(s) k^b in (0, 1): one number or (M-1)(N-1) comma-separated "
+                        "(row by row, as for sqk pattern)")
+    p.add_argument("--kd", type=real_list(0, 1, True, True), default=None,
+                   help="cut ratio(s) k^d, like --kb (default: the values of --kb)")
+    p.add_argument("--design", type=real_list(-1, 1, lo_open=True), default=None,
+                   help="comma-separated cos(omega*) in (-1, 1]: design patterns compatible "
+                        "there (Fig. S7); 1 keeps the pattern as it is")
+    p.add_argument("--steps", type=integer(1, 10000), default=40,
+                   help="number of equal cos(omega) steps on [-1, 1], 1 to 10000")
+    p.add_argument("--model", default="multispring", choices=["multispring", "single-spring"],
+                   help="energy model: multispring (eq:supp-sp-energy) or single-spring (3 x 3)")
+    p.add_argument("--dps", type=dps, default=None,
+                   help="polish every state with mpmath to this many digits, 1 to 100000 "
+                        "(default: float64 only)")
+    p.add_argument("--csv", type=output_path, metavar="FILE", help="write the curves as CSV")
+    p.add_argument("--json", type=output_path, metavar="FILE",
+                   help="write records and configurations as JSON")
+    p.add_argument("--png", type=output_path, metavar="FILE", help="plot the curves as PNG")
+    add_quiet(p)
     return p
 
 
@@ -53,48 +78,77 @@ def _label(curve):
 
 def compute_curves(M, N, side, Ks, kb, kd, steps, model="multispring", dps=None,
                    designs=None, progress=True):
-    """Energy curves for the requested patterns; a list of dicts with the records."""
+    """Energy curves for the requested patterns; a list of dicts with the records.
+
+    One curve per curvature in ``Ks`` (times one per cos(omega*) in ``designs``: the pattern
+    designed to be compatible there, SM eq:supp-sp-opt-loop; 1 keeps the pattern), each on
+    ``steps + 1`` equally spaced cos(omega) in [-1, 1] (:func:`numeric.patterns.energy.
+    energy_path`).  ``kb``/``kd``: scalars or (M-1, N-1) arrays.  ``progress``: a tqdm bar on
+    stderr over all curves, with ETA.
+    """
+    from numeric.patterns.design import design
     from numeric.patterns.energy import energy_path
     from numeric.patterns.pattern import Tessellation
 
+    if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= 10000:
+        raise ValueError(f"steps must be an integer from 1 to 10000, got {steps!r}")
+    Ks = [float(k) for k in _reals(Ks, "Ks", "[0, inf)")]
+    designs = None if designs is None else [float(c) for c in _reals(designs, "designs",
+                                                                      "(-1, 1]")]
+    if any(not -1 < c <= 1 for c in designs or ()):
+        raise ValueError(f"designs: every cos(omega*) must lie in (-1, 1], got {designs}")
     cos_list = [-1.0 + 2.0 * i / steps for i in range(steps + 1)]
+    # every pattern first (bad input fails before any energy is computed), then the paths
     jobs = []
     for K in Ks:
-        if designs:
-            for cs in designs:
-                jobs.append((K, cs))
-        else:
-            jobs.append((K, None))
+        tess = with_progress(Tessellation.square, M, N, side, K, kb=kb, kd=kd,
+                             progress=progress)
+        for cs in designs or [None]:
+            t = tess
+            if cs is not None and cs < 1:
+                t = with_progress(design, tess, cs, progress=progress).tess
+            jobs.append((K, cs, t))
+    bar = progress_bar(2.0 * len(jobs), "energy", quiet=not progress, counts=False)
     curves = []
-    for K, cs in jobs:
-        tess = Tessellation.square(M, N, side, K, kb=kb, kd=kd)
-        if cs is not None and cs < 1:
-            tess = tess.design(cs).tess
-        bar = None
-        cb = None
-        if progress:
-            try:
-                from tqdm import tqdm
+    try:
+        for j, (K, cs, tess) in enumerate(jobs):
+            cb = None
+            if bar is not None:
+                bar.set_description_str(f"K={K:g}" + ("" if cs is None else f" w*={cs:.3g}"))
 
-                bar = tqdm(total=2.0, delay=1.0, leave=False, file=sys.stderr,
-                           desc=f"K={K:g}" + ("" if cs is None else f" w*={cs:.3g}"),
-                           bar_format="{l_bar}{bar}| {elapsed}")
-                last = [-1.0]
-
-                def cb(c, bar=bar, last=last):
-                    bar.update(max(0.0, c - last[0]))
-                    last[0] = c
-            except ImportError:  # pragma: no cover - tqdm is a dependency
-                bar = None
-        t0 = time.perf_counter()
-        recs = energy_path(tess, cos_list, model=model, dps=dps, progress=cb)
-        elapsed = time.perf_counter() - t0
+                def cb(c, base=2.0 * j):
+                    bar.update(max(0.0, base + c + 1.0 - bar.n))
+            t0 = time.perf_counter()
+            recs = energy_path(tess, cos_list, model=model, dps=dps,
+                               progress=cb if cb is not None else False)
+            elapsed = time.perf_counter() - t0
+            if bar is not None:
+                bar.update(max(0.0, 2.0 * (j + 1) - bar.n))
+            curves.append(dict(K=float(K), kb=_plain(kb), kd=_plain(kd if kd is not None else kb),
+                               cos_omega_star=cs, model=model, dps=dps, seconds=elapsed,
+                               records=recs, M=M, N=N, side=float(side)))
+    finally:
         if bar is not None:
             bar.close()
-        curves.append(dict(K=float(K), kb=kb, kd=kd if kd is not None else kb,
-                           cos_omega_star=cs, model=model, dps=dps, seconds=elapsed, records=recs,
-                           M=M, N=N, side=float(side)))
     return curves
+
+
+def _reals(values, name, allowed):
+    """A non-empty 1-D list of real numbers (the input rule), or ValueError naming ``name``."""
+    from numeric.input.numbers import real_input_float
+
+    arr = real_input_float(values, name, allowed)
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a non-empty list of numbers in {allowed}, "
+                         f"got {values!r}")
+    return arr.tolist()
+
+
+def _plain(k):
+    """A cut-ratio argument as JSON-able data (float or nested lists)."""
+    if hasattr(k, "tolist"):
+        return k.tolist()
+    return float(k)
 
 
 def _text(x, dps):
@@ -157,36 +211,24 @@ def _plot(path, curves):
     plt.close(fig)
 
 
-def main(argv=None):
-    args = build_parser().parse_args(argv)
-    try:
-        side = parse_number(args.side)
-        Ks = parse_list(args.K)
-        kb = parse_number(args.kb)
-        kd = parse_number(args.kd) if args.kd is not None else None
-        designs = parse_list(args.design) if args.design else None
-    except ExpressionError as exc:
-        print(f"sqk energy: {exc}", file=sys.stderr)
-        return 2
-    if args.steps < 1:
-        print("sqk energy: --steps must be >= 1", file=sys.stderr)
-        return 2
-    bad = [cs for cs in designs or () if not -1 < cs <= 1]
-    if bad:
-        print(f"sqk energy: --design values cos(omega*) must lie in (-1, 1], got {bad[0]:g}",
-              file=sys.stderr)
-        return 2
-    from numeric.patterns.energy import ConvergenceError
+def _check(args):
+    """The checks that need several arguments; raises CommandError before any work."""
+    from numeric.tools.pattern_cli import ratios
 
-    try:
-        curves = compute_curves(args.M, args.N, side, Ks, kb, kd, args.steps, args.model,
-                                args.dps, designs, progress=not args.no_progress)
-    except ValueError as exc:
-        print(f"sqk energy: {exc}", file=sys.stderr)
-        return 2
-    except ConvergenceError as exc:
-        print(f"sqk energy: the energy minimisation did not converge: {exc}", file=sys.stderr)
-        return 1
+    if args.model == "single-spring" and (args.M, args.N) != (3, 3):
+        raise CommandError(f"--model single-spring is defined for 3 x 3 patterns, got "
+                           f"--M {args.M} --N {args.N}")
+    if args.design and (args.M < 3 or args.N < 3):
+        raise CommandError("--design needs M, N >= 3 (strips are compatible at every state)")
+    if args.M * args.N > 250000:
+        raise CommandError(f"pattern too large: {args.M} x {args.N} (at most 250000 panels)")
+    return ratios(args.kb, args.M, args.N, "kb"), ratios(args.kd, args.M, args.N, "kd")
+
+
+def _run(args):
+    kb, kd = _check(args)
+    curves = compute_curves(args.M, args.N, args.side, args.K, kb, kd, args.steps, args.model,
+                            args.dps, args.design, progress=not args.quiet)
     header = "cos_omega  " + "  ".join(f"{_label(c):>22s}" for c in curves)
     print(header)
     n = len(curves[0]["records"])
@@ -209,6 +251,12 @@ def main(argv=None):
     if args.png:
         _plot(args.png, curves)
     return 0
+
+
+def main(argv=None, prog="sqk energy"):
+    """``sqk energy ARGS``; returns the exit status."""
+    args = build_parser(prog).parse_args(argv)
+    return guard(prog, _run, args)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,8 +1,9 @@
 """Generators of valid slits, loops and evaluation points that reach the corners.
 
-Used by ``sqk check`` (plain seeded generators) and by the test suite (hypothesis
-strategies, re-exported by ``tests/strategies.py``); hypothesis is imported only when a
-strategy is built, so the installed package needs it only for the strategies.
+Used by ``sqk check`` (plain seeded generators); the test suite's hypothesis strategies
+(``tests/strategies.py``) draw through the same builders (:func:`build_slit`,
+:func:`build_point`, :func:`build_loop`, :func:`build_loop_point`) with a hypothesis source of
+randomness.  This module does not import hypothesis.
 
 A *slit* (SM Fig. S2) is ``SlitParams(a, b, c, d, K)`` with ``a + b = c + d`` holding
 *exactly* for the binary floats (every length is an integer multiple of one power of two, so
@@ -31,10 +32,10 @@ Corners deliberately produced (the ``tag`` says which):
 * state: interior, exactly compact (``x = 1``), nearly compact (thin void, ``f -> l``),
   near the lower end ``x_lo`` (``alpha`` or ``gamma`` near ``pi``), optionally exactly at it.
 
-Two front ends share one construction: hypothesis strategies (``slits()``, ``slit_points()``,
-``mobius_slits()``, ``loops()``, ``loop_points()``) and plain-Python seeded generators
+Two front ends share one construction: the plain-Python seeded generators here
 (``random_slits(n, seed)``, ``random_slit_points``, ``random_loops``, ``random_loop_points``)
-used by ``sqk check``.
+used by ``sqk check``, and the hypothesis strategies of the test suite (``slits()``,
+``slit_points()``, ``mobius_slits()``, ``loops()``, ``loop_points()``).
 
 >>> cases = random_slit_points(5, seed=1)
 >>> all(c.slit.a + c.slit.b == c.slit.c + c.slit.d for c in cases)
@@ -57,7 +58,7 @@ __all__ = [
     "x_range", "loop_cr", "gbar_mp", "feasible_loop",
     "random_slits", "random_slit_points", "random_mobius", "random_loops", "random_loop_points",
     "random_compatible_loops", "has_second_state", "loop_value_mp",
-    "slits", "slit_points", "mobius_slits", "loops", "mobius_loops", "loop_points",
+    "SeededSource", "build_slit", "build_point", "build_loop", "build_loop_point",
     "K_KINDS", "SHAPE_KINDS", "LOOP_SHAPES", "X_KINDS",
 ]
 
@@ -245,28 +246,22 @@ LOOP_SHAPES = ("generic", "mobius", "kite", "rhombus", "near_rhombus")
 X_KINDS = ("interior", "compact", "near_compact", "near_lower", "lower")
 
 
-class _Random:
+class SeededSource:
+    """A source of randomness for the builders below: ``choice(options)`` picks one option,
+    ``unit()`` a float in [0, 1).  This one draws from ``random.Random(seed)``; the test
+    suite's hypothesis strategies pass a source drawing from hypothesis instead, so both
+    front ends share one construction."""
+
     def __init__(self, rng):
         self.rng = rng
 
     def choice(self, options):
+        """One of ``options``."""
         return self.rng.choice(list(options))
 
     def unit(self):
+        """A float in [0, 1)."""
         return self.rng.random()
-
-
-class _Draw:
-    def __init__(self, draw):
-        self.draw = draw
-
-    def choice(self, options):
-        from hypothesis import strategies as st
-        return self.draw(st.sampled_from(list(options)))
-
-    def unit(self):
-        from hypothesis import strategies as st
-        return self.draw(st.floats(0, 1, allow_nan=False))
 
 
 def _between(src, lo, hi):
@@ -356,7 +351,10 @@ def _valid_total(s, K):
         return ctx.mpf(s) ** 2 * ctx.mpf(K) < ctx.pi ** 2
 
 
-def _build_slit(src, shape=None, kind=None, s=None, K=None):
+def build_slit(src, shape=None, kind=None, s=None, K=None):
+    """A valid slit drawn from ``src``: ``shape`` in SHAPE_KINDS, curvature ``kind`` in
+    K_KINDS (None: drawn), total length ``s = a + b`` and ``K`` (None: drawn); the tag says
+    ``shape/K-kind``."""
     shape = shape or src.choice(SHAPE_KINDS)
     if shape == "near_pi":
         kind = "near_max"
@@ -406,8 +404,10 @@ def _actual_kind(x, kind, compact):
     return "compact" if x == compact else kind
 
 
-def _build_point(src, slit=None, x_kinds=X_KINDS, **slit_kw):
-    slit = slit or _build_slit(src, **slit_kw)
+def build_point(src, slit=None, x_kinds=X_KINDS, **slit_kw):
+    """A :class:`SlitPoint`: ``slit`` (None: :func:`build_slit` with ``slit_kw``) and a
+    feasible x = cos(alpha) of a kind drawn from ``x_kinds``."""
+    slit = slit or build_slit(src, **slit_kw)
     lo, hi = x_range(slit)
     shape = slit.tag.split("/")[0]
     kinds = list(x_kinds)
@@ -418,7 +418,9 @@ def _build_point(src, slit=None, x_kinds=X_KINDS, **slit_kw):
     return SlitPoint(slit, x, f"{slit.tag}/x-{_actual_kind(x, kind, 1.0)}")
 
 
-def _build_loop(src, mobius=False, kind=None):
+def build_loop(src, mobius=False, kind=None):
+    """A :class:`LoopCase` of four slits sharing one curvature of ``kind`` (None: drawn);
+    ``mobius``: every slit a Moebius slit (a = c, b = d)."""
     kind = kind or src.choice(K_KINDS)
     # one curvature for four slits: fix it from the largest total length
     totals = [src.choice([1.0, 10.0 ** _between(src, -1, 0.5)]) for _ in range(4)]
@@ -426,13 +428,15 @@ def _build_loop(src, mobius=False, kind=None):
     out = []
     for s in totals:
         shape = "mobius" if mobius else src.choice(LOOP_SHAPES)
-        out.append(_build_slit(src, shape=shape, kind=kind, s=s, K=K))
+        out.append(build_slit(src, shape=shape, kind=kind, s=s, K=K))
     tag = ("mobius" if mobius else "+".join(sl.tag.split("/")[0] for sl in out)) + f"/K-{kind}"
     return LoopCase(tuple(out), K, tag)
 
 
-def _build_loop_point(src, mobius=False, x_kinds=X_KINDS, loop=None):
-    loop = loop or _build_loop(src, mobius=mobius)
+def build_loop_point(src, mobius=False, x_kinds=X_KINDS, loop=None):
+    """A :class:`LoopPoint`: ``loop`` (None: :func:`build_loop`) and x = cos(beta_1) in
+    [-1, c_r] of a kind drawn from ``x_kinds`` (``compact`` is x = -1)."""
+    loop = loop or build_loop(src, mobius=mobius)
     cr = loop_cr(loop.slits)
     kind = src.choice(list(x_kinds))
     # loop domain [-1, c_r]: -1 is the compact state, c_r the deployment limit
@@ -446,22 +450,22 @@ def _build_loop_point(src, mobius=False, x_kinds=X_KINDS, loop=None):
 
 def random_slits(n, seed=0):
     """``n`` valid slits; the first ones cycle through every shape and curvature kind."""
-    src = _Random(random.Random(seed))
+    src = SeededSource(random.Random(seed))
     shapes = SHAPE_KINDS
     kinds = K_KINDS
     out = []
     for i in range(n):
         if i < len(shapes) * 2:
-            out.append(_build_slit(src, shape=shapes[i % len(shapes)],
+            out.append(build_slit(src, shape=shapes[i % len(shapes)],
                                    kind=kinds[i % len(kinds)]))
         else:
-            out.append(_build_slit(src))
+            out.append(build_slit(src))
     return out
 
 
 def random_slit_points(n, seed=0, x_kinds=X_KINDS):
     """``n`` (slit, x) pairs with x feasible, cycling through slit and x corners first."""
-    src = _Random(random.Random(seed))
+    src = SeededSource(random.Random(seed))
     xk = list(x_kinds)
     out = []
     for i, slit in enumerate(random_slits(n, seed)):
@@ -471,20 +475,20 @@ def random_slit_points(n, seed=0, x_kinds=X_KINDS):
             x = _x_in(src, lo, hi, kind)
             out.append(SlitPoint(slit, x, f"{slit.tag}/x-{_actual_kind(x, kind, 1.0)}"))
         else:
-            out.append(_build_point(src, slit=slit, x_kinds=xk))
+            out.append(build_point(src, slit=slit, x_kinds=xk))
     return out
 
 
 def random_mobius(n, seed=0):
     """``n`` Moebius slits (a = c, b = d) over every curvature kind."""
-    src = _Random(random.Random(seed))
-    return [_build_slit(src, shape="mobius", kind=K_KINDS[i % len(K_KINDS)]) for i in range(n)]
+    src = SeededSource(random.Random(seed))
+    return [build_slit(src, shape="mobius", kind=K_KINDS[i % len(K_KINDS)]) for i in range(n)]
 
 
 def random_loops(n, seed=0, mobius=False):
     """``n`` four-slit loops (one K each) over every curvature kind."""
-    src = _Random(random.Random(seed))
-    return [_build_loop(src, mobius=mobius, kind=K_KINDS[i % len(K_KINDS)]) for i in range(n)]
+    src = SeededSource(random.Random(seed))
+    return [build_loop(src, mobius=mobius, kind=K_KINDS[i % len(K_KINDS)]) for i in range(n)]
 
 
 def loop_value_mp(slits, x, dps=_DPS):
@@ -514,13 +518,13 @@ def has_second_state(slits, dps=_DPS):
 
 def random_compatible_loops(n, seed=0, max_tries=400):
     """``n`` loops of near-Moebius slits (moderate K) that have a second compatible state."""
-    src = _Random(random.Random(seed + 104729))
+    src = SeededSource(random.Random(seed + 104729))
     out = []
     for _ in range(max_tries):
         if len(out) >= n:
             break
         K = (_between(src, 0.2, 0.9) * math.pi / 1.25) ** 2
-        slits_ = tuple(_build_slit(src, shape="near_mobius", kind="moderate",
+        slits_ = tuple(build_slit(src, shape="near_mobius", kind="moderate",
                                    s=src.choice([1.0, 0.8, 1.2, 0.9]), K=K) for _ in range(4))
         if has_second_state(slits_):
             out.append(LoopCase(slits_, K, "near_mobius x4/K-moderate/two-states"))
@@ -529,7 +533,7 @@ def random_compatible_loops(n, seed=0, max_tries=400):
 
 def random_loop_points(n, seed=0, mobius=False, x_kinds=X_KINDS):
     """``n`` (loop, x) pairs with ``x`` in ``[-1, c_r]``, cycling through the x corners."""
-    src = _Random(random.Random(seed + 7919))
+    src = SeededSource(random.Random(seed + 7919))
     xk = list(x_kinds)
     out = []
     for i, loop in enumerate(random_loops(n, seed, mobius=mobius)):
@@ -538,75 +542,3 @@ def random_loop_points(n, seed=0, mobius=False, x_kinds=X_KINDS):
         x = _x_in(src, mpmath.mpf(-1), cr, kind, hi_is_compact=False)
         out.append(LoopPoint(loop, x, f"{loop.tag}/x-{_actual_kind(x, kind, -1.0)}"))
     return out
-
-
-# ----------------------------------------------------------------------------------------
-# Hypothesis front end
-# ----------------------------------------------------------------------------------------
-
-def slits(shapes=SHAPE_KINDS, kinds=K_KINDS):
-    """Strategy: ``SlitParams`` over the given shape and curvature kinds."""
-    from hypothesis import strategies as st
-
-    @st.composite
-    def _s(draw):
-        src = _Draw(draw)
-        shape = src.choice(shapes)
-        kind = src.choice(kinds)
-        return _build_slit(src, shape=shape, kind=kind)
-    return _s()
-
-
-def mobius_slits(kinds=K_KINDS):
-    """Strategy: Moebius slits ``a = c, b = d``."""
-    return slits(shapes=("mobius",), kinds=kinds)
-
-
-def slit_points(shapes=SHAPE_KINDS, kinds=K_KINDS, x_kinds=("interior", "compact",
-                                                              "near_compact", "near_lower")):
-    """Strategy: ``SlitPoint`` (slit, feasible x = cos(alpha)).
-
-    The exact lower end (``alpha`` or ``gamma`` = pi, where gbar' is infinite) is excluded by
-    default; pass ``x_kinds=X_KINDS`` to include it.
-    """
-    from hypothesis import strategies as st
-
-    @st.composite
-    def _p(draw):
-        src = _Draw(draw)
-        slit = _build_slit(src, shape=src.choice(shapes), kind=src.choice(kinds))
-        return _build_point(src, slit=slit, x_kinds=x_kinds)
-    return _p()
-
-
-def loops(mobius=False, kinds=K_KINDS):
-    """Strategy: ``LoopCase`` of four slits sharing one curvature."""
-    from hypothesis import strategies as st
-
-    @st.composite
-    def _l(draw):
-        src = _Draw(draw)
-        return _build_loop(src, mobius=mobius, kind=src.choice(kinds))
-    return _l()
-
-
-def mobius_loops(kinds=K_KINDS):
-    """Strategy: loops of four Moebius slits (eq:sp-para-loop)."""
-    return loops(mobius=True, kinds=kinds)
-
-
-def loop_points(mobius=False, kinds=K_KINDS,
-                x_kinds=("interior", "compact", "near_compact", "near_lower")):
-    """Strategy: ``LoopPoint`` with ``x = cos(beta_1)`` in ``[-1, c_r]``.
-
-    Here ``compact`` is ``x = -1`` and ``near_lower`` means near ``c_r`` (the deployment
-    limit); ``lower`` (exactly ``c_r``) is excluded by default.
-    """
-    from hypothesis import strategies as st
-
-    @st.composite
-    def _lp(draw):
-        src = _Draw(draw)
-        loop = _build_loop(src, mobius=mobius, kind=src.choice(kinds))
-        return _build_loop_point(src, loop=loop, x_kinds=x_kinds)
-    return _lp()

@@ -85,3 +85,16 @@ def test_floats_never_pass_silently_as_nan(x):
     else:
         with pytest.raises(ValueError):
             real_input_float(x, "x", "R")
+
+
+def test_huge_exact_exponents_and_text_in_lists():
+    t0 = time.perf_counter()
+    with pytest.raises(ExpressionError, match="exponents"):
+        parse_exact("(1+10**-20)**(10**20)")   # float64 sees 1.0; exact would never finish
+    assert time.perf_counter() - t0 < 1
+    assert parse_exact("1**(10**20)") == 1
+    # text inside lists goes through the grammar, not numpy's own parser ("1_0" would be 10)
+    assert list(real_input_float(["pi/4", 0.5], "x", "R")) == [math.pi / 4, 0.5]
+    for bad in (["1_0"], [b"0.5"], b"0.5"):
+        with pytest.raises(ValueError, match="x"):
+            real_input_float(bad, "x", "R")

@@ -1,7 +1,7 @@
 """Design of compatible patterns (numeric.patterns.design, eq:supp-sp-opt-loop).
 
 The designed pattern is checked independently of the optimiser: its compatible states are
-searched afresh, the 3 x 3 case is compared with numeric.loop.Loop, and every hinge of the
+searched afresh, the 3 x 3 case is compared with numeric.slits.loop.Loop, and every hinge of the
 deployed panels (3D corners) closes at cos(omega*)."""
 import math
 
@@ -85,10 +85,51 @@ def test_slsqp_same_optimum():
 @pytest.mark.parametrize("kw, msg", [({"kbar": float("nan")}, "kbar must be a finite real"),
                                      ({"kbar": "abc"}, "got the text 'abc'"),
                                      ({"kbar": [0.4, 0.4, 0.4]}, r"shape \(M-1, N-1\)"),
-                                     ({"kbar": 1.5}, r"kbar .* must lie in \(0, 1\)"),
-                                     ({"maxiter": None}, "maxiter must be a positive integer")])
+                                     ({"kbar": 1.5}, r"kbar must lie in \(0, 1\)"),
+                                     ({"maxiter": None}, "maxiter must be an integer from 1 to")])
 def test_design_rejects_bad_options(kw, msg):
     # NaN used to run until "left the feasible domain"; text and None gave raw numpy/TypeErrors
     t = Tessellation.square(3, 3, math.pi / 3, 1, kb=0.4)
     with pytest.raises(DesignError, match=msg):
         t.design(0.0, **kw)
+
+
+def test_design_at_the_compact_end_cos_one():
+    # cos(omega*) = 1 is the end of the feasible domain (all void angles 0 or pi).  A pattern
+    # with kb = kd closes there (Corollary 1, main text): design returns it unchanged.
+    t = Tessellation.square(3, 3, math.pi / 3, 1, kb=0.4)
+    res = t.design(1.0)
+    assert res.tess is t and res.objective == 0 and res.success and res.iterations == 0
+    assert "already compatible" in res.message
+    assert res.constraint_residual < 1e-12
+    assert all_hinge_gaps(t, t.deploy(1.0)) < 1e-12          # measured on the 3D corners
+    # a pattern that does not reach cos(omega) = 1: compatible at 1 iff kb = kd (Corollary 1,
+    # co:sp-para), and minimising (k - kb)^2 + (k - kd)^2 slit by slit gives the mean
+    # k = (0.42 + 0.36)/2 = 0.39
+    t2 = Tessellation.square(4, 4, 1.0, 0.7, kb=0.42, kd=0.36)
+    from numeric.patterns.kinematics import DeploymentDomainError
+
+    with pytest.raises(DeploymentDomainError):
+        t2.deploy(1.0)
+    res = t2.design(1.0)
+    assert np.allclose(res.kb, 0.39, atol=1e-15) and np.allclose(res.kd, 0.39, atol=1e-15)
+    assert res.objective == pytest.approx(18 * 0.03 ** 2, rel=1e-12)   # 2 x 9 slits
+    assert res.tess.compatible_states() == pytest.approx([-1.0, 1.0], abs=1e-9)
+    assert all_hinge_gaps(res.tess, res.tess.deploy(1.0)) < 1e-12
+    # a given reference kbar: kb = kd = kbar, objective 0
+    res = t2.design("1", kbar=0.45)
+    assert np.all(res.kb == 0.45) and np.all(res.kd == 0.45) and res.objective == 0
+    assert all_hinge_gaps(res.tess, res.tess.deploy(1.0)) < 1e-12
+
+
+def test_design_progress_bar(capsys, monkeypatch):
+    import numeric.patterns.progress as progress
+
+    monkeypatch.setattr(progress, "DELAY", 0.0)
+    t = Tessellation.square(3, 3, math.pi / 3, 1, kb=0.4)
+    t.design(0.0)
+    assert capsys.readouterr().err == ""                        # default: silent
+    res = t.design(0.0, progress=True)
+    err = capsys.readouterr().err
+    assert "design 3x3" in err and "iteration" in err and "step" in err
+    assert res.constraint_residual < 1e-10

@@ -322,7 +322,7 @@ def test_cli_writes_files(tmp_path, capsys):
     doc = json.loads((tmp_path / "e.json").read_text())
     assert len(doc["curves"]) == 2
     assert (tmp_path / "e.png").stat().st_size > 1000
-    assert main(["--K", "__import__('os')", "--no-progress"]) == 2
+    assert _exit_code(main, ["--K", "__import__('os')", "--no-progress"]) == 2
 
 
 def test_barrier_scales_like_k_squared_for_small_k():
@@ -402,10 +402,12 @@ def test_theta_gradient_and_eta_at_any_curvature(K, seed):
     assert abs(fd - s["a"] @ v) < 1e-8 * max(1.0, abs(fd))
 
 
-def test_progress_bar_appears_only_after_one_second(rs_plane, monkeypatch):
-    """progress=True (default) makes a tqdm bar with delay=1 s (tqdm prints nothing for
-    shorter paths), fed with cos(omega) increments from -1 to 1, and closes it; a fake tqdm
-    module records the calls (tqdm itself may not be installed where the tests run)."""
+def test_progress_bar_counts_states_with_eta(rs_plane, monkeypatch):
+    """progress=True (default) makes one tqdm bar on stderr with delay=1 s (tqdm prints
+    nothing for shorter paths), total = the number of requested states, a format with the
+    estimated time remaining, advanced to the total and closed; a fake tqdm module records
+    the calls (tqdm itself may not be installed where the tests run).  A callable receives
+    cos(omega) after every continuation step, ending at the last state; False is quiet."""
     import sys
     import types
 
@@ -413,11 +415,13 @@ def test_progress_bar_appears_only_after_one_second(rs_plane, monkeypatch):
 
     class FakeBar:
         def __init__(self, **kw):
-            self.kw, self.n, self.closed = kw, 0.0, False
+            self.kw, self.n, self.closed, self.steps = kw, 0.0, False, []
             made.append(self)
 
         def update(self, x):
+            assert x >= 0                                     # never moves backwards
             self.n += x
+            self.steps.append(self.n)
 
         def set_postfix_str(self, *a, **k):
             pass
@@ -428,12 +432,26 @@ def test_progress_bar_appears_only_after_one_second(rs_plane, monkeypatch):
     monkeypatch.setitem(sys.modules, "tqdm", types.SimpleNamespace(tqdm=FakeBar))
     en.energy_path(rs_plane, 4, configurations=False)
     assert len(made) == 1 and made[0].kw["delay"] == 1.0 and made[0].closed
-    assert math.isclose(made[0].n, 2.0, abs_tol=1e-12)
+    bar = made[0]
+    assert bar.kw["total"] == 5 and bar.kw["file"] is sys.stderr  # 4 steps = 5 states
+    assert "{remaining}" in bar.kw["bar_format"]                  # the ETA
+    assert math.isclose(bar.n, 5.0, abs_tol=1e-12)
+    # advanced inside the gaps too (continuation steps), not only once per state
+    assert len(bar.steps) > 5
     calls = []
     en.energy_path(rs_plane, 4, configurations=False, progress=calls.append)
     assert len(made) == 1 and calls and math.isclose(calls[-1], 1.0, abs_tol=1e-12)
+    assert calls == sorted(calls)
     en.energy_path(rs_plane, 2, configurations=False, progress=False)
     assert len(made) == 1
+
+
+def _exit_code(main, argv):
+    """The CLI's exit status, whether main returns it or raises SystemExit (argparse)."""
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return exc.code
 
 
 def test_bad_input_messages(rs_sphere, capsys):
@@ -444,5 +462,5 @@ def test_bad_input_messages(rs_sphere, capsys):
         en.energy_path(rs_sphere, 2, progress="yes")
     from numeric.tools.energy_cli import main
 
-    assert main(["--M", "3", "--N", "3", "--design", "1.5", "--no-progress"]) == 2
+    assert _exit_code(main, ["--M", "3", "--N", "3", "--design", "1.5", "--no-progress"]) == 2
     assert "(-1, 1]" in capsys.readouterr().err

@@ -2,8 +2,9 @@
 
 Independent checks: panel congruence and hinge gaps are measured on the 3D corners of the
 deployed panels; cos(omega) is measured with eta of SM Sec. VI.B on those corners; the 3x3
-compatible states are compared with numeric.loop.Loop (helper C1's closed-form chain, which
-works in the variables 1 + x and rho(t), not in the propagation used here)."""
+compatible states are compared with numeric.slits.loop.Loop (the closed-form chain of the
+3 x 3 loop, which works in the variables 1 + x and rho(t), not in the propagation used
+here)."""
 import math
 
 import mpmath
@@ -237,4 +238,4 @@ def test_non_numbers_give_the_documented_errors(bad, shown):
         deploy(t, bad)
     with pytest.raises(DesignError, match=r"cos\(omega\*\) must be a finite real number") as e3:
         design(t, bad)
-    assert all(str(e.value).endswith(shown) for e in (e1, e2, e3))
+    assert all(shown in str(e.value) for e in (e1, e2, e3))

@@ -1,5 +1,5 @@
-"""Undeployed M x N patterns (numeric.patterns.pattern): boundary, cut ratios, great circles, precision,
-bad input, data contract and exports.  Geometry is checked with 3D vectors (arc lengths
+"""Undeployed M x N patterns (numeric.patterns.pattern): boundary, cut ratios, great circles,
+precision, bad input, data contract and exports.  Geometry is checked with 3D vectors (arc lengths
 ``atan2(|p x q|, p.q)``, triple products), independently of the solver's gnomonic chart."""
 import json
 import math
@@ -119,6 +119,43 @@ def test_dps50_residual_and_ratios():
         assert abs(b - ang(X1, F1)) < mpmath.mpf("1e-45")
 
 
+def test_dps400_below_the_float_range():
+    # the residual passes 1e-308 on the way to 400 digits; measure kb on 3D unit vectors at
+    # 420 digits (arc lengths atan2(|p x q|, p.q)), independently of the gnomonic solver
+    t = Tessellation.square(3, 3, 1, 1, kb="2/5", kd="7/20", dps=400)
+    with mpmath.workdps(420):
+        L = t.layout
+        k = L.node_index[(1, 1)]
+
+        def vec(i):
+            u, v = t.Gmp[i]
+            n = mpmath.sqrt(1 + u * u + v * v)
+            return mpmath.matrix([1 / n, u / n, v / n])
+
+        def ang(p, q):
+            c = mpmath.matrix([p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2],
+                               p[0] * q[1] - p[1] * q[0]])
+            return mpmath.atan2(mpmath.norm(c), (p.T * q)[0])
+
+        F2, F1, X1, X2 = (vec(i) for i in (L.f2[k], L.f1[k], L.x1[k], L.x2[k]))
+        assert abs(ang(X1, F1) / ang(F2, F1) - mpmath.mpf(2) / 5) < mpmath.mpf("1e-395")
+        assert abs(ang(X2, F2) / ang(F2, F1) - mpmath.mpf(7) / 20) < mpmath.mpf("1e-395")
+
+
+def test_pattern_progress_bar(capsys, monkeypatch):
+    import numeric.patterns.progress as progress
+
+    monkeypatch.setattr(progress, "DELAY", 0.0)
+    Tessellation.square(6, 6, 1.0, 1, kb=0.4, kd=0.42)
+    assert capsys.readouterr().err == ""                        # default: silent
+    t = Tessellation.square(6, 6, 1.0, 1, kb=0.4, kd=0.42, progress=True)
+    err = capsys.readouterr().err
+    assert "pattern 6x6" in err and "Newton" in err and "residual" in err and "%" in err
+    assert t.residual < 1e-14
+    with pytest.raises(PatternError, match="progress must be True, False or None"):
+        Tessellation.square(3, 3, 1.0, 1, progress="yes")
+
+
 def test_small_K_is_continuous():
     t0 = Tessellation.square(4, 4, 1.0, 0, kb=0.35, kd=0.45)
     t1 = Tessellation.square(4, 4, 1.0, 1e-10, kb=0.35, kd=0.45)
@@ -154,7 +191,8 @@ def test_folded_panels_rejected():
 
 
 @pytest.mark.parametrize("args", [(1, 3, 1.0, 1), (3, 3, -1.0, 1), (3, 3, 1.0, -1),
-                                  (3, 3, 2.0, 1), (2.5, 3, 1.0, 1)])
+                                  (3, 3, 2.0, 1), (2.5, 3, 1.0, 1), (1001, 3, 1.0, 1),
+                                  (3, 3, 1e-60, 0), (3, 3, 1e60, 0)])
 def test_bad_sizes(args):
     with pytest.raises(ValueError):
         Tessellation.square(*args)
@@ -236,8 +274,11 @@ def test_cli(tmp_path, capsys):
     d = validate_json((tmp_path / "d.json").read_text())
     assert d["cos_omega"] == -0.5
     capsys.readouterr()
-    assert main(["pattern", "--M", "3", "--N", "3", "--side", "__import__('os')"]) == 1
-    assert main(["pattern", "--M", "3", "--N", "3", "--side", "1", "--kb", "1.5"]) == 1
+    # bad input: a non-zero exit status (returned, or argparse's usage exit) and the range
+    assert _exit_status(main, ["pattern", "--M", "3", "--N", "3", "--side",
+                               "__import__('os')"]) != 0
+    assert _exit_status(main, ["pattern", "--M", "3", "--N", "3", "--side", "1", "--kb",
+                               "1.5"]) != 0
     err = capsys.readouterr().err
     assert "(0, 1)" in err
     assert main(["design", "--M", "3", "--N", "3", "--side", "pi/3", "--kb", "0.4",
@@ -245,7 +286,15 @@ def test_cli(tmp_path, capsys):
     info = json.loads(capsys.readouterr().out)
     assert info["constraint_residual"] < 1e-10
     assert info["compatible_states"] == pytest.approx([-1, 0], abs=1e-9)
-    validate_json((tmp_path / "s.json").read_text())
+    # the design export carries the design record beside the pattern schema's keys
+    validate_json((tmp_path / "s.json").read_text(), extensions=True)
+
+
+def _exit_status(main, argv):
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return exc.code
 
 
 @pytest.mark.slow

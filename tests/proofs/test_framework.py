@@ -50,7 +50,7 @@ def test_text_output_and_exit_code(monkeypatch, capsys):
     assert runner.main(["fake", "--no-times"]) == 1  # a failed step makes the run fail
     text = capsys.readouterr().out
     assert "[fake.ok]  (eq:x)" in text and "status: PROVED" in text
-    assert "1 proved, 1 checked, 0 erratum, 1 failed" in text
+    assert "1 proved, 1 checked, 0 argued, 0 erratum, 1 failed" in text
     assert " s)" not in text  # --no-times really removes timings
 
 

@@ -221,7 +221,7 @@ def test_domain_ends():
     ((0.5, 0.4, 0.45, 0.45, 16), "must be < pi/sqrt\\(K\\)"),
     ((float("nan"), 0.4, 0.45, 0.45, 1), "finite"),
     ((True, 0.4, 0.45, 0.45, 1), "real number"),
-    (("__import__('os')", 0.4, 0.45, 0.45, 1), "unsupported syntax"),
+    (("__import__('os')", 0.4, 0.45, 0.45, 1), "only numbers"),  # the safe grammar
     ((sympy.Symbol("t"), 0.4, 0.45, 0.45, 1), "number"),
     (("1/3", "1/3", "1/3", "1/3 + 1/10**30", 1), "closure"),  # exact input is never snapped
 ])

@@ -185,6 +185,15 @@ def test_full_digits_at_default_global_precision():
         assert abs(E - ref) <= mpmath.mpf(10) ** -40 * ref
 
 
+def _check_shown(msg, x, shown):
+    """The message ends with what was given; text that fails the safe grammar
+    (numeric.input.parse) instead quotes the text and the grammar's reason."""
+    if isinstance(x, str):
+        assert repr(x) in msg and "only numbers" in msg, msg
+    else:
+        assert msg.endswith(shown), msg
+
+
 @pytest.mark.parametrize("dps", [None, 30])
 @pytest.mark.parametrize("x, shown", [(None, "got None"), ("abc", "got the text 'abc'"),
                                       (1j, "got 1j (a complex)")])
@@ -193,4 +202,4 @@ def test_non_number_x_is_a_clear_value_error(x, shown, dps):
     with pytest.raises(ValueError, match=r"x = cos\(beta_1\) must be a finite real number in "
                                          r"\[-1, 1\]") as err:
         single_spring_energy(GENERAL, x, dps=dps, K=1)
-    assert str(err.value).endswith(shown)
+    _check_shown(str(err.value), x, shown)

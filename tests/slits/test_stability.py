@@ -139,6 +139,15 @@ def test_loop_rejects_x_outside_domain(dps):
             loop.derivative(x, 1, dps=dps)
 
 
+def _check_shown(msg, x, shown):
+    """The message ends with what was given; text that fails the safe grammar
+    (numeric.input.parse) instead quotes the text and the grammar's reason."""
+    if isinstance(x, str):
+        assert repr(x) in msg and "only numbers" in msg, msg
+    else:
+        assert msg.endswith(shown), msg
+
+
 @pytest.mark.parametrize("dps", [None, 30])
 @pytest.mark.parametrize("x, shown", [(None, "got None"), ("abc", "got the text 'abc'"),
                                       (1j, "got 1j (a complex)"), (float("nan"), "got nan"),
@@ -157,7 +166,7 @@ def test_non_numbers_get_a_clear_message(x, dps, shown):
     for call, match in calls:
         with pytest.raises(ValueError, match=match) as err:
             call()
-        assert str(err.value).endswith(shown)
+        _check_shown(str(err.value), x, shown)
 
 
 @pytest.mark.parametrize("dps", [None, 30])

@@ -171,7 +171,11 @@ def test_symbolic_arguments():
     (lambda: L.gbar(1, 2, 2, 1, R(1, 4), R(11, 10)), "\\[-1, 1\\]"),
     (lambda: L.gbar(1, 2, 2, 1, R(1, 4), -1 - R(1, 10**50)), "\\[-1, 1\\]"),
     (lambda: L.gbar(R(3, 2), R(1, 2), R(1, 2), R(3, 2), 1, -1), "no convex void"),
-    (lambda: L.gbar_prime(1, 2, 2, 1, R(1, 4), -1), "unbounded"),
+    # symbolic sides: whether x = -1 is the divergent end cannot be decided
+    (lambda: L.gbar_prime(sp.Symbol("a", positive=True), 2, 2, sp.Symbol("a", positive=True),
+                          R(1, 4), -1), "unbounded"),
+    (lambda: L.gbar(2, 2, 2, 2, 1, R(1, 3)), "a \\+ b must be < pi/sqrt\\(K\\)"),
+    (lambda: L.gbar(2, 1, 1, 2, 0, R(1, 4)), "outside the feasible domain \\[1/2, 1\\]"),
     (lambda: L.loop_function([(1, 2, 2, 1)] * 3 + [(1, 2)], R(1, 4), 0), "tuple"),
     (lambda: L.loop_function([], R(1, 4), 0), "at least one"),
     (lambda: L.gbar(1, 2, 2, 1, 1, float("nan")), "finite"),

@@ -1,0 +1,209 @@
+"""Following the energy-minimising path from the undeployed state (SM Sec. VI.B).
+
+The path starts at ``cos(omega) = -1`` (``Y`` = the undeployed pattern, ``E = 0``) and is
+followed by continuation in the opening angle ``theta = pi - omega``: a first-order predictor
+from the KKT tangent, then Newton corrections (:class:`numeric.patterns.energy_kkt.KKTSolver`);
+a step is halved when the corrector needs many iterations or fails.
+
+Branch selection.  The compact states are degenerate: at ``cos(omega) = -1`` the gauge-fixed
+Hessian has several zero modes besides the path (E grows like ``(pi - omega)^4`` along them),
+so several minimising branches leave the undeployed state.  The first step (opening
+``first_step = 0.1`` rad) is therefore started from the rigid-panel kinematic deployment
+(``kinematic(cos_omega)``, for a tessellation its ``deploy``: hinge gaps averaged, moved into
+the gauge), which selects the branch of the mechanism.  If the followed branch loses
+stability (the lowest constrained Hessian eigenvalue reaches zero, seen for 12 x 12 shells)
+the state is pushed along the softest mode and energy-descent Newton steps find the
+neighbouring minimum: the path jumps, as a quasi-static minimisation would (``jumps`` lists
+the cos(omega) of such jumps).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["ConvergenceError", "PathFollower"]
+
+
+class ConvergenceError(RuntimeError, ValueError):
+    """The continuation could not reach a requested cos(omega) (step size underflow).
+
+    A ``RuntimeError`` and, like every error of the package's public functions, a
+    ``ValueError``.
+    """
+
+
+class PathFollower:
+    """Continuation along the energy path of a :class:`KKTSolver`.
+
+    ``kinematic``: optional callable ``cos_omega -> corners (P, 4, 3)`` of the rigid-panel
+    mechanism, used to select the branch off the degenerate compact state.
+    """
+
+    def __init__(self, solver, kinematic=None):
+        self.solver = solver
+        #: optional callable cos_omega -> deployed corners (P, 4, 3) of the rigid mechanism
+        self.kinematic = kinematic
+        #: opening angle (rad) of the first step, started from the kinematic deployment
+        self.first_step = 0.1
+        #: cos(omega) where the followed branch lost stability and the solver jumped
+        self.jumps = []
+
+    # -- starting points from deployed corners -------------------------------------------
+    def vertices_from_corners(self, corners):
+        """Vertex positions from panel corners (P, 4, 3) of any rigid placement.
+
+        Corners of one hinge group are averaged (a relaxed deployment has gaps at the
+        disconnected hinges), the result is projected onto the manifold and moved rigidly
+        into the gauge (apex at its undeployed position, y_{1,2} on the undeployed great
+        circle through the apex).
+        """
+        net, con = self.solver.network, self.solver.constraint
+        x1, f2 = con.x1, con.f2
+        c = np.asarray(corners, float).reshape(-1, 3)
+        Y = np.zeros((net.V, 3))
+        np.add.at(Y, net.corner_vertex.ravel(), c)
+        Y /= np.bincount(net.corner_vertex.ravel(), minlength=net.V)[:, None]
+        if net.K > 0:
+            Y *= (1.0 / net.sK / np.linalg.norm(Y, axis=1))[:, None]
+
+            def frame(Z):
+                a = Z[x1] / np.linalg.norm(Z[x1])
+                b = Z[f2] - (Z[f2] @ a) * a
+                b /= np.linalg.norm(b)
+                return np.column_stack([a, b, np.cross(a, b)])
+
+            Rm = frame(net.Y0) @ frame(Y).T
+            return Y @ Rm.T
+        n = net.n0
+        Y = Y - np.outer((Y - net.plane_point) @ n, n)
+
+        def frame2(Z):
+            e1 = Z[f2] - Z[x1]
+            e1 -= (e1 @ n) * n
+            e1 /= np.linalg.norm(e1)
+            return np.column_stack([e1, np.cross(n, e1), n])
+
+        Rm = frame2(net.Y0) @ frame2(Y).T
+        return (Y - Y[x1]) @ Rm.T + net.Y0[x1]
+
+    def kinematic_start(self, theta):
+        """Starting point at opening angle theta from the kinematic (relaxed) deployment.
+
+        Uses ``self.kinematic(cos_omega) -> corners (P, 4, 3)`` when set (for a
+        Tessellation: ``tess.deploy(cos_omega).corners``); returns None otherwise.
+        """
+        if self.kinematic is None:
+            return None
+        try:
+            corners = self.kinematic(-math.cos(theta))
+        except (ValueError, ArithmeticError):
+            return None
+        return self.vertices_from_corners(corners)
+
+    def _from_kinematic(self, theta):
+        """Newton at opening theta started from the kinematic deployment: the accepted
+        (Y, lam, info, theta) or None."""
+        Yk = self.kinematic_start(theta)
+        if Yk is None:
+            return None
+        Yn, ln, inf = self.solver.newton(Yk, 0.0, theta, maxit=60)
+        return (Yn, ln, inf, theta) if inf["converged"] else None
+
+    def _escape(self, Y, lam, state, cur, tgt, step=0.02):
+        """Leave a branch that lost stability (fold or symmetry-breaking bifurcation).
+
+        The softest mode of the constrained Hessian is found; the state is pushed along it
+        (both signs) and energy-descent Newton steps find a minimum at a slightly larger
+        opening.  Returns the lower of the two minima, or None.
+        """
+        solver, net = self.solver, self.solver.network
+        free = state["free"]
+        H = state["H"].toarray()[np.ix_(free, free)]
+        a = state["a"][free]
+        a = a / np.linalg.norm(a)
+        Pa = np.eye(len(a)) - np.outer(a, a)
+        Hs = 0.5 * (H + H.T)
+        big = 10.0 * (np.abs(Hs).sum(axis=1).max() + 1.0)   # pushes the a-direction to the top
+        w, U = np.linalg.eigh(Pa @ Hs @ Pa + big * np.outer(a, a))
+        v = np.zeros(2 * net.V)
+        v[free] = U[:, 0]
+        nxt = min(tgt, cur + step)
+        best = None
+        amp = 0.1 * float(np.min(net.l0))
+        for sgn in (1.0, -1.0):
+            Yp = solver.retract(Y, state["D"], sgn * amp * v / np.max(np.abs(v)))
+            Yn, ln, inf = solver.newton(Yp, lam, nxt, maxit=300, descent=True)
+            if inf["converged"]:
+                E = net.energy(Yn)
+                if best is None or E < best[0]:
+                    best = (E, (Yn, ln, inf, nxt))
+        return None if best is None else best[1]
+
+    def follow(self, targets, max_halvings=30, progress=None):
+        """Continuation from the undeployed state through the theta targets (ascending).
+
+        The undeployed state is a degenerate (compact) state: its Hessian has several zero
+        modes besides the path, so several energy-minimising branches leave it.  The first
+        step off it (and any step where the continuation stalls) therefore starts Newton from
+        the kinematic deployment when it is available (:meth:`kinematic_start`), which selects
+        the branch of the rigid-panel mechanism; every other step is warm-started from the
+        previous solution with the first-order KKT predictor.  ``progress(theta)`` is called
+        after every accepted continuation step.
+
+        Yields ``(target, Y, lam, info)`` for each target.
+        """
+        solver = self.solver
+        Y = solver.network.Y0.copy()
+        lam = 0.0
+        cur = 0.0
+        self.jumps = []
+        Y, lam, info = solver.newton(Y, lam, cur)
+        if not info["converged"]:
+            raise ConvergenceError("Newton failed at the undeployed state")
+        state = info["state"]
+        h = None
+        for tgt in targets:
+            if tgt < cur - 1e-15:
+                raise ValueError("cos(omega) values must be increasing from -1")
+            while cur < tgt - 1e-15:
+                if h is None:
+                    h = 0.3          # first step off the degenerate compact state (radians)
+                h = min(h, tgt - cur)
+                accepted = None
+                if cur == 0.0:
+                    # small first step: the relaxed deployment is close to the branch only
+                    # near the compact state (its hinge gaps grow with the opening)
+                    accepted = self._from_kinematic(min(tgt, self.first_step))
+                if accepted is None:
+                    try:
+                        dts, dls = solver.tangent(state)
+                    except RuntimeError:      # singular KKT matrix: no first-order predictor
+                        dts, dls = np.zeros(2 * solver.network.V), 0.0
+                    for _ in range(max_halvings):
+                        nxt = cur + h if tgt - (cur + h) > 1e-12 else tgt
+                        Yp = solver.retract(Y, state["D"], dts * (nxt - cur))
+                        lp = lam + dls * (nxt - cur)
+                        Yn, ln, inf = solver.newton(Yp, lp, nxt, maxit=8)
+                        if inf["converged"] and inf["iterations"] <= 6:
+                            accepted = (Yn, ln, inf, nxt)
+                            break
+                        h *= 0.5
+                        if h < 1e-7:
+                            break
+                if accepted is None:
+                    accepted = self._escape(Y, lam, state, cur, tgt)
+                    if accepted is not None:
+                        self.jumps.append(-math.cos(cur))
+                if accepted is None:
+                    accepted = self._from_kinematic(tgt)
+                if accepted is None:
+                    raise ConvergenceError(f"continuation stalled at theta = {cur:.6g} "
+                                           f"(cos(omega) = {-math.cos(cur):.6g})")
+                Y, lam, info, cur = accepted
+                state = info["state"]
+                if info["iterations"] <= 3:
+                    h *= 2.0
+                if progress is not None:
+                    progress(cur)
+            yield tgt, Y, lam, info

@@ -1,0 +1,245 @@
+"""The spring network of the multispring model (SM Sec. VI.B, eq:supp-sp-energy).
+
+Every panel is six springs between its four corners: the four edges and the two diagonals,
+corner pairs :data:`SPRING_PAIRS`.  A spring's rest length ``l0`` is its length in the
+undeployed pattern and its stiffness is ``k = 1/l0``, so
+
+    E(Y) = sum_n (k_n / 2) (l_n(Y) - l0_n)^2 .
+
+Spring length is the chord ``|y_i - y_j|`` (straight 3D distance) in the rest and in the
+deployed state alike.  Corners that are one hinge vertex of the connected tessellation are
+one variable ``y`` shared by the panels meeting there.  Every vertex lies on the sphere
+``|y| = 1/sqrt(K)`` centred at the origin (``K > 0``) or in the plane of the pattern
+(``K = 0``).  :class:`SpringNetwork` holds this topology and the rest geometry and evaluates
+E, its Euclidean gradient and its analytic sparse Hessian in float64.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.sparse as sp
+
+from numeric.input.numbers import real_input_float
+
+__all__ = ["SPRING_PAIRS", "SpringNetwork"]
+
+#: corner pairs of the six springs of a panel: four edges (corner order 0-1-2-3 around the
+#: panel), then the two diagonals.
+SPRING_PAIRS = ((0, 1), (1, 2), (2, 3), (3, 0), (0, 2), (1, 3))
+
+
+def _corner_array(rest_corners):
+    try:
+        corners = np.array(rest_corners, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError("rest_corners must be a (P, 4, 3) array of real numbers") from None
+    if corners.ndim != 3 or corners.shape[1:] != (4, 3) or corners.shape[0] < 1:
+        raise ValueError(f"rest_corners must have shape (P, 4, 3) with P >= 1, "
+                         f"got {corners.shape}")
+    if not np.all(np.isfinite(corners)):
+        raise ValueError("rest_corners contain non-finite values")
+    return corners
+
+
+def _hinge_ids(hinges, P):
+    """Corner ids ``4 p + c`` of every hinge group, validated."""
+    def cid(pc):
+        try:
+            p, c = (int(pc[0]), int(pc[1]))
+            if len(pc) != 2:
+                raise ValueError
+        except (TypeError, ValueError, IndexError, OverflowError):
+            raise ValueError(f"hinges must list groups of (panel_index, corner_index) pairs, "
+                             f"got {pc!r}") from None
+        if not (0 <= p < P and 0 <= c < 4):
+            raise ValueError(f"corner {pc} out of range (P = {P} panels, 4 corners)")
+        return 4 * p + c
+
+    try:
+        groups = [list(group) for group in hinges]
+    except TypeError:
+        raise ValueError(f"hinges must be an iterable of groups of (panel_index, corner_index) "
+                         f"pairs, got {hinges!r}") from None
+    return [[cid(pc) for pc in group] for group in groups]
+
+
+def _components(corner_vertex, V):
+    """Number of connected pieces of the panels joined at shared vertices."""
+    parent = list(range(V))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for row in corner_vertex:
+        r0 = find(int(row[0]))
+        for v in row[1:]:
+            rv = find(int(v))
+            if rv != r0:
+                parent[rv] = r0
+    return len({find(i) for i in range(V)})
+
+
+class SpringNetwork:
+    """Panels, hinge vertices and springs of a tessellation given by plain arrays.
+
+    Parameters
+    ----------
+    rest_corners : array (P, 4, 3)
+        Undeployed corners of every panel, in order around the panel.  On the sphere of
+        radius ``1/sqrt(K)`` centred at the origin for ``K > 0``; in one plane for ``K = 0``.
+    hinges : iterable of tuples of ``(panel_index, corner_index)``
+        Corners that are one vertex of the connected tessellation (they must coincide in
+        the undeployed pattern).
+    K : real number >= 0
+        Gaussian curvature.
+
+    Attributes: ``P`` panels, ``V`` vertices, ``corner_vertex`` (P, 4) vertex of each corner,
+    ``Y0`` (V, 3) undeployed vertices (projected exactly onto the manifold), ``n0`` the plane
+    normal (K = 0; zeros for K > 0), ``plane_point`` (K = 0), springs ``I, J`` (vertex
+    indices), rest lengths ``l0``, stiffnesses ``k = 1/l0``, ``energy_scale = sum k l0^2 / 2``
+    and ``length_scale`` (largest distance of a corner from the centroid).
+    """
+
+    def __init__(self, rest_corners, hinges, K):
+        corners = _corner_array(rest_corners)
+        Kx = real_input_float(K, "K", "[0, inf)")
+        if np.ndim(Kx) != 0:
+            raise ValueError(f"K must be one real number >= 0, got an array of shape {np.shape(Kx)}")
+        K = float(Kx)
+        if not K >= 0:
+            raise ValueError(f"K must be a finite number >= 0, got {K}")
+        self.K = K
+        self.sK = math.sqrt(K)
+        self.P = P = corners.shape[0]
+        self.rest_corners = corners
+
+        # union-find over hinge groups: corner (p, c) -> vertex
+        parent = list(range(4 * P))
+
+        def find(i):
+            while parent[i] != i:
+                parent[i] = parent[parent[i]]
+                i = parent[i]
+            return i
+
+        for ids in _hinge_ids(hinges, P):
+            for i in ids[1:]:
+                ra, rb = find(ids[0]), find(i)
+                if ra != rb:
+                    parent[rb] = ra
+        roots = [find(i) for i in range(4 * P)]
+        uniq, vid = np.unique(roots, return_inverse=True)
+        self.corner_vertex = vid.reshape(P, 4)
+        self.V = V = len(uniq)
+        for p in range(P):
+            if len(set(self.corner_vertex[p])) != 4:
+                raise ValueError(f"panel {p} has two corners in the same hinge group")
+        if _components(self.corner_vertex, V) != 1:
+            raise ValueError("the hinges must connect all panels into one tessellation "
+                             "(the panels fall apart into separate pieces)")
+
+        flat = corners.reshape(-1, 3)
+        Y0 = np.zeros((V, 3))
+        np.add.at(Y0, vid, flat)
+        count = np.bincount(vid, minlength=V)
+        Y0 /= count[:, None]
+        scale = float(np.max(np.linalg.norm(flat - flat.mean(0), axis=1))) or 1.0
+        spread = float(np.max(np.linalg.norm(flat - Y0[vid], axis=1)))
+        if spread > 1e-7 * scale:
+            raise ValueError(f"hinged corners do not coincide in the undeployed pattern "
+                             f"(largest gap {spread:.3g})")
+        self.length_scale = scale
+
+        # manifold
+        if K > 0:
+            R = 1.0 / self.sK
+            r = np.linalg.norm(Y0, axis=1)
+            if np.max(np.abs(r - R)) > 1e-7 * R:
+                raise ValueError("for K > 0 the corners must lie on the sphere |y| = 1/sqrt(K) "
+                                 "centred at the origin")
+            Y0 *= (R / r)[:, None]
+            self.n0 = np.zeros(3)
+        else:
+            c0 = Y0.mean(0)
+            if V < 3:
+                raise ValueError("for K = 0 the pattern needs at least three vertices")
+            _, s, vt = np.linalg.svd(Y0 - c0)
+            n0 = vt[2]
+            if s[2] > 1e-7 * scale * math.sqrt(V):
+                raise ValueError("for K = 0 the corners must lie in one plane")
+            # snap exactly onto the plane
+            Y0 -= np.outer((Y0 - c0) @ n0, n0)
+            self.n0 = n0
+            self.plane_point = c0
+        self.Y0 = Y0
+
+        # springs
+        I, J = [], []
+        for p in range(P):
+            for a, b in SPRING_PAIRS:
+                I.append(self.corner_vertex[p, a])
+                J.append(self.corner_vertex[p, b])
+        self.I = np.array(I)
+        self.J = np.array(J)
+        self.l0 = np.linalg.norm(Y0[self.I] - Y0[self.J], axis=1)
+        if np.min(self.l0) <= 1e-12 * scale:
+            raise ValueError("degenerate panel: two corners of a panel coincide")
+        self.k = 1.0 / self.l0
+        #: natural energy scale sum k l0^2 / 2; scaled energies are E / energy_scale
+        self.energy_scale = float(0.5 * np.sum(self.k * self.l0 ** 2))
+
+    def normal(self, Y):
+        """Unit normals at the vertices (V, 3)."""
+        if self.K > 0:
+            return Y / np.linalg.norm(Y, axis=1)[:, None]
+        return np.broadcast_to(self.n0, Y.shape)
+
+    def springs(self, Y):
+        """Spring vectors d = y_I - y_J (S, 3), chord lengths l and forces k (l - l0) d / l."""
+        d = Y[self.I] - Y[self.J]
+        l = np.sqrt(np.einsum("ij,ij->i", d, d))
+        return d, l, (self.k * (l - self.l0) / l)[:, None] * d
+
+    def spring_hessians(self, d, l):
+        """Per-spring 3x3 Hessian blocks k [e e^T + (1 - l0/l)(I - e e^T)], e = d/l."""
+        e = d / l[:, None]
+        ee = e[:, :, None] * e[:, None, :]
+        return self.k[:, None, None] * (ee + (1 - self.l0 / l)[:, None, None] * (np.eye(3)[None] - ee))
+
+    def energy(self, Y):
+        """E(Y) of eq:supp-sp-energy (chord lengths), float64."""
+        d = Y[self.I] - Y[self.J]
+        l = np.sqrt(np.einsum("ij,ij->i", d, d))
+        return float(0.5 * np.sum(self.k * (l - self.l0) ** 2))
+
+    def energy_grad(self, Y):
+        """Euclidean gradient dE/dY, shape (V, 3)."""
+        return self.assemble(self.springs(Y)[2])
+
+    def assemble(self, f):
+        """Sum spring forces f (S, 3) onto the vertices: +f at I, -f at J."""
+        g = np.zeros((self.V, 3))
+        for c in range(3):
+            g[:, c] = np.bincount(self.I, f[:, c], self.V) - np.bincount(self.J, f[:, c], self.V)
+        return g
+
+    def energy_hess(self, Y):
+        """Euclidean Hessian d2E/dY2 as a sparse (3V, 3V) matrix."""
+        d, l, _ = self.springs(Y)
+        h = self.spring_hessians(d, l)
+        rows, cols, vals = [], [], []
+        ii = np.arange(3)
+        for a, b, s in ((self.I, self.I, 1), (self.J, self.J, 1), (self.I, self.J, -1),
+                        (self.J, self.I, -1)):
+            r = (3 * a[:, None, None] + ii[None, :, None]) + 0 * ii[None, None, :]
+            c = (3 * b[:, None, None] + ii[None, None, :]) + 0 * ii[None, :, None]
+            rows.append(r.ravel())
+            cols.append(c.ravel())
+            vals.append((s * h).ravel())
+        n = 3 * self.V
+        return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                             shape=(n, n))

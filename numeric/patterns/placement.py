@@ -1,0 +1,232 @@
+"""Rigid placement of the panels of a relaxed tessellation: :func:`deploy` and
+:class:`Configuration` (SM Sec. IV, eq:supp-sp-trans, eq:supp-sp-deformation,
+eq:supp-sp-comp).
+
+``P[1,1]`` is fixed; panels are placed along the bottom row (left to right) and then up every
+column (eq:supp-sp-trans), each by the rotation about the shared hinge
+(eq:supp-sp-deformation) by the void angle found by :mod:`numeric.patterns.propagation`.
+The hinges between horizontal neighbours in rows ``j >= 2`` are disconnected; their gaps are
+the residuals of eq:supp-sp-comp.  Details: :mod:`numeric.patterns.kinematics`.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from numeric.input.precision import result, to_ctx, working
+from numeric.patterns.inputs import dps_arg, pattern_arg
+from numeric.patterns.propagation import cos_input, propagate
+
+__all__ = ["Configuration", "deploy"]
+
+
+# ----------------------------------------------------------------------------------------
+# arithmetic helpers (float / mp)
+# ----------------------------------------------------------------------------------------
+class _Num:
+    def __init__(self, ctx=None):
+        self.ctx = ctx
+        if ctx is None:
+            self.cos, self.sin, self.sqrt, self.pi = math.cos, math.sin, math.sqrt, math.pi
+            self.conv = float
+        else:
+            self.cos, self.sin, self.sqrt, self.pi = ctx.cos, ctx.sin, ctx.sqrt, ctx.pi
+            self.conv = lambda x: to_ctx(ctx, x)
+
+
+# ----------------------------------------------------------------------------------------
+# rigid placement
+# ----------------------------------------------------------------------------------------
+def _unit_points(tess, dps):
+    """Vertices as unit vectors (K > 0) or plane points (K = 0): float or mp object array."""
+    K = tess.K
+    if dps is None:
+        G = tess.G
+        if float(K) == 0:
+            return np.stack([G[:, 0], G[:, 1], np.ones(len(G))], axis=1)
+        rk = math.sqrt(float(K))
+        n = np.sqrt(1 + float(K) * (G[:, 0] ** 2 + G[:, 1] ** 2))
+        return np.stack([np.ones(len(G)), rk * G[:, 0], rk * G[:, 1]], axis=1) / n[:, None]
+    with working(dps) as ctx:
+        Kv = to_ctx(ctx, tess.Kmp if hasattr(tess, "Kmp") else K)
+        rk = ctx.sqrt(Kv)
+        out = np.empty((tess.layout.nv, 3), dtype=object)
+        for i in range(tess.layout.nv):
+            u, v = to_ctx(ctx, tess.Gmp[i, 0]), to_ctx(ctx, tess.Gmp[i, 1])
+            if Kv == 0:
+                out[i] = [u, v, ctx.one]
+            else:
+                n = ctx.sqrt(1 + Kv * (u * u + v * v))
+                out[i] = [1 / n, rk * u / n, rk * v / n]
+        return out
+
+
+def _rotation(planar, k, c, s, num):
+    """Rotation by angle with cos c, sin s about unit axis k (sphere) or point k (plane)."""
+    one = 1 if num.ctx is None else num.ctx.one
+    zero = 0 * one
+    if planar:
+        x, y = k[0], k[1]
+        return np.array([[c, -s, x - c * x + s * y], [s, c, y - s * x - c * y],
+                         [zero, zero, one]], dtype=object if num.ctx else float)
+    kx, ky, kz = k
+    C = 1 - c
+    return np.array([[c + kx * kx * C, kx * ky * C - kz * s, kx * kz * C + ky * s],
+                     [ky * kx * C + kz * s, c + ky * ky * C, ky * kz * C - kx * s],
+                     [kz * kx * C - ky * s, kz * ky * C + kx * s, c + kz * kz * C]],
+                    dtype=object if num.ctx else float)
+
+
+def _placement_plan(tess):
+    """Tree hinges (parent, child, vertex, void, role, child_is_next) and disconnected ones."""
+    plan = tess.__dict__.get("_placement_plan")
+    if plan is not None:
+        return plan
+    L = tess.layout
+    P = L.panel_index
+    M, N = tess.M, tess.N
+    order = [((i, 1), (i + 1, 1)) for i in range(1, M)]
+    order += [((i, j), (i, j + 1)) for i in range(1, M + 1) for j in range(1, N)]
+    tree = []
+    for pa, ch in order:
+        a, b = P[pa], P[ch]
+        v = L.hinge_of[frozenset((a, b))]
+        cands = L.hinge_voids[v]
+        pref = sorted(cands, key=lambda c: {0: 0, 3: 1, 1: 2, 2: 3}[c[1]])
+        k, r, nxt, prv = pref[0]
+        tree.append((a, b, v, k, r, b == nxt))
+    tree_pairs = {frozenset((t[0], t[1])) for t in tree}
+    disc = [(v, *sorted(key)) for key, v in L.hinge_of.items() if key not in tree_pairs]
+    disc.sort()
+    plan = (tree, disc)
+    tess.__dict__["_placement_plan"] = plan
+    return plan
+
+
+class Configuration:
+    """A deployed (relaxed) tessellation at ``cos_omega`` (a float, or an mpf with ``dps``).
+
+    Attributes: ``tess``, ``cos_omega``, ``dps``, ``angles`` (dict node -> (alpha, beta,
+    gamma, delta)), ``transforms`` (per panel: 3x3 rotation (K > 0, unit sphere) or
+    homogeneous planar motion (K = 0)), ``corners`` (numpy ``(P, 4, 3)`` deployed corners,
+    float, same order as ``tess.corners()``), ``residuals`` (gaps at the disconnected hinges,
+    lengths, eq:supp-sp-comp; mp values when ``dps`` is given), ``disconnected``.
+    """
+
+    def __init__(self, tess, cos_omega, dps, angles, transforms, corners, residuals,
+                 disconnected, corners_mp=None):
+        self.tess = tess
+        self.cos_omega = cos_omega
+        self.dps = dps
+        self.angles = angles
+        self.transforms = transforms
+        self.corners = corners
+        self.corners_mp = corners_mp
+        self.residuals = residuals
+        self.disconnected = disconnected
+
+    @property
+    def max_residual(self):
+        return max((abs(r) for r in self.residuals), default=0.0)
+
+    @property
+    def panel_ids(self):
+        return self.tess.panel_ids
+
+    def to_json(self):
+        from numeric.exports.export import configuration_json
+
+        return configuration_json(self)
+
+    def to_obj(self):
+        from numeric.exports.export import obj_text
+
+        return obj_text(self.corners, self.panel_ids)
+
+    def plot(self, path, view="3d", title=None):
+        """PNG of the deployed panels (``view`` = "3d" or "pattern")."""
+        from numeric.exports.export import plot
+
+        return plot(self.corners, self.tess.K, path, view=view, title=title)
+
+
+def deploy(tess, cos_omega, dps=None):
+    """The relaxed tessellation ``tess`` at ``cos(omega)`` (module docstring).
+
+    ``cos_omega`` in the feasible domain ``[-1, c_r]`` (numbers per the package's input rule,
+    text such as ``"-1/2"`` through the safe grammar); outside ``[-1, 1]`` or beyond ``c_r``
+    :class:`DeploymentDomainError`.  ``dps`` (requires a pattern built with at least that
+    ``dps``) evaluates angles, rotations and residuals in mpmath.
+    """
+    pattern_arg(tess)
+    dps = dps_arg(dps)
+    cos_omega = cos_input(cos_omega, "cos(omega)", dps)
+    if dps is not None and (tess.dps is None or tess.dps < dps):
+        raise ValueError(f"dps must be at most the pattern's dps ({tess.dps}): deploy at "
+                         f"dps={dps} needs a pattern built with dps >= {dps}")
+    states, _ = propagate(tess, cos_omega, dps)
+    L = tess.layout
+    planar = float(tess.K) == 0
+    X = _unit_points(tess, dps)
+    tree, disc = _placement_plan(tess)
+    ctx_mgr = working(dps) if dps is not None else None
+    ctx = ctx_mgr.__enter__() if ctx_mgr is not None else None
+    try:
+        num = _Num(ctx)
+        eye = np.eye(3) if ctx is None else np.array(
+            [[ctx.one if i == j else ctx.zero for j in range(3)] for i in range(3)], dtype=object)
+        R = [None] * len(L.panel_ids)
+        R[0] = eye
+        for a, b, v, k, r, child_next in tree:
+            th = states[L.nodes[k]][r]
+            th = th if ctx is None else to_ctx(ctx, th)
+            # rotation of "next" relative to "prev" is theta_0 - theta
+            if r in (0, 2):
+                c, s = num.cos(th), -num.sin(th)
+            else:
+                c, s = -num.cos(th), num.sin(th)
+            if not child_next:
+                s = -s
+            R[b] = R[a].dot(_rotation(planar, X[v], c, s, num))
+        pv = L.panel_vertices
+        cor = []
+        for pidx in range(len(R)):
+            cor.append(np.array([R[pidx].dot(X[v]) for v in pv[pidx]]))
+        cor = np.array(cor)
+        res = []
+        for v, a, b in disc:
+            diff = R[a].dot(X[v]) - R[b].dot(X[v])
+            if planar:
+                g = num.sqrt(diff[0] * diff[0] + diff[1] * diff[1])
+            else:
+                g = num.sqrt(diff[0] * diff[0] + diff[1] * diff[1] + diff[2] * diff[2]) / \
+                    num.sqrt(num.conv(tess.Kmp if (ctx is not None and hasattr(tess, "Kmp"))
+                                      else tess.K))
+            res.append(g if ctx is None else result(g, dps))
+        # 3D output points
+        if planar:
+            out = cor.astype(float).copy()
+            out[:, :, 2] = 0.0
+            out_mp = None
+            if ctx is not None:
+                out_mp = cor.copy()
+                for idx in np.ndindex(out_mp.shape[:2]):
+                    out_mp[idx][2] = ctx.zero
+        else:
+            scale = 1 / num.sqrt(num.conv(tess.Kmp if (ctx is not None and hasattr(tess, "Kmp"))
+                                          else tess.K))
+            out_mp = (cor * scale) if ctx is not None else None
+            out = np.array((cor * scale).tolist(), dtype=float)
+        if ctx is not None:
+            out_mp = np.vectorize(lambda z: result(z, dps), otypes=[object])(out_mp)
+            R = [np.vectorize(lambda z: result(z, dps), otypes=[object])(m) for m in R]
+            states = {n: tuple(st) for n, st in states.items()}
+    finally:
+        if ctx_mgr is not None:
+            ctx_mgr.__exit__(None, None, None)
+    resid = np.array(res, dtype=float) if dps is None else res
+    return Configuration(tess, cos_omega, dps, states, R, out, resid, disc, corners_mp=out_mp)
+
+
+# ----------------------------------------------------------------------------------------
