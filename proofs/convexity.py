@@ -233,14 +233,38 @@ def _id2():
     return (proved if ok else failed)("polynomial reduction", *lines)
 
 
+def _bracket_forms_agree():
+    """The proof run's own check that the two forms of the bracket are the one of slit.ddg:
+    ddg_bracket (S, C of eq:sss / eq:ssc) equals the printed bracket of eq:supp-sp-ddg in the
+    angles, and ddg_bracket_cleared (used by the reductions here) equals ddg_bracket."""
+    from sqk_symbolic.void import PRINTED, ddg_bracket, ddg_bracket_cleared
+
+    A, B, C, D, al, be, ga, de = sp.symbols("A B C D alpha beta gamma delta", positive=True)
+    S = {"a": sp.sin(A) * sp.sin(D), "b": sp.sin(A) * sp.sin(B), "g": sp.sin(B) * sp.sin(C),
+         "d": sp.sin(C) * sp.sin(D)}
+    ang = {"a": al, "b": be, "g": ga, "d": de}
+    args = [S[k] * sp.sin(ang[k]) for k in "abgd"] + [S[k] * sp.cos(ang[k]) for k in "abgd"]
+    printed = PRINTED["eq:supp-sp-ddg-bracket"].subs(
+        {sp.Symbol(n, positive=True): v for n, v in zip("A B C D alpha beta gamma delta".split(),
+                                                        (A, B, C, D, al, be, ga, de))})
+    d1 = sp.simplify((ddg_bracket(*args) - printed).rewrite(sp.cos))
+    Ps = sp.symbols("Pa Pb Pg Pd Qa Qb Qg Qd")
+    sigma, den = ddg_bracket_cleared(*Ps)
+    d2 = sp.cancel(-sigma / den - ddg_bracket(*Ps))
+    return d1 == 0 and d2 == 0, [
+        f"ddg_bracket(sss, ssc) - printed bracket of eq:supp-sp-ddg (slit.ddg) = {d1}",
+        f"-Sigma/(Pa Pb Pg Pd) - ddg_bracket(P, Q) = {d2}  (ddg_bracket_cleared, used below)"]
+
+
 @_step("convexity.ddgp", equation="eq:supp-sp-ddgp",
        claim="The bracket of eq:supp-sp-ddg equals (sin^2F - sin^2L)/(sin th1 sin th2) * (t1 cos^2L + t2 sin^2L)/"
              "(t3 cos^2L + t4 sin^2L) with t^f_i exactly as printed in eq:supp-sp-tfi.")
 def _ddgp():
     E = _E()
     red = E.check_ddgp()
-    ok = red[1].is_zero
-    lines = [
+    same, same_lines = _bracket_forms_agree()
+    ok = red[1].is_zero and same
+    lines = [*same_lines,
         "bracket = -[sin A sin D sin(alpha) cot(gamma) + sin B sin C sin(gamma) cot(alpha) + sin A sin B sin(beta)",
         "cot(delta) + sin C sin D sin(delta) cot(beta)] (eq:supp-sp-ddg); with cot(gamma) = Q_gamma/P_gamma",
         "(sin B sin C cancels):  bracket = -(Pa Qg/Pg + Pg Qa/Pa + Pb Qd/Pd + Pd Qb/Pb).",

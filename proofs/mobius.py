@@ -10,7 +10,7 @@ from __future__ import annotations
 import mpmath
 import sympy as sp
 
-from proofs.core import Lemma, failed, proved
+from proofs.core import Lemma, argued, failed, proved
 from sqk_symbolic import mobius as M
 from sqk_symbolic.algebra import short
 
@@ -220,6 +220,7 @@ def _converse():
         return failed("linear solve", str(c["main"]))
     A, B, C, D = sp.symbols("A B C D", positive=True)
     br = c["branches"]
+    pi_case = _beta_pi_case()
     lines = [
         "Definitions. A configuration is *compact* when every void has zero area. The undeployed",
         "state x = cos(beta_1) = -1 has every beta_i = pi, alpha_i = 0. 'Compatible at the compact",
@@ -231,7 +232,9 @@ def _converse():
         "distance of A + B + D: C = A + B + D gives (with A + B = C + D) D = 0, and",
         "C = 2 pi - (A + B + D) gives A + B = pi; both excluded (D > 0; the slit is a minor arc,",
         "A + B < pi). Hence beta_i = 0; starting from beta_1 = 0 around the loop, all beta_i = 0,",
-        "all alpha_i = pi.",
+        "all alpha_i = pi.  Computed: each branch of beta_i = pi, solved with A + B = C + D, breaks",
+        "a hypothesis (0 < A, B, C, D; A + B < pi):",
+        *(f"  {name}: {text}" for name, text, _ok in pi_case),
         "(ii) One slit with alpha = pi, beta = 0. On the common great circle measure angles from",
         "F2: X1 at -A, X2 at +D (alpha = pi), F1 on the ray from X1 through F2 (beta = 0) at -A + B.",
         "The arc F1X2 = C is the circle distance of D + A - B in (-pi, 2 pi), i.e. one of:",
@@ -254,7 +257,33 @@ def _converse():
         "for every K >= 0) this proves Corollary 1 for a 3x3 tessellation; for M x N the paper",
         "applies it to every 3x3 part (every slit belongs to one).",
     ]
-    return proved("exact: case analysis on one great circle + linear algebra (SymPy solve)", *lines)
+    lines += [
+        "Computed: the branch solutions of (i) and (ii) and the linear system.  Argued, not yet",
+        "computed: that a closed void with alpha = pi lies on one great circle with beta in {0, pi}",
+        "and the induction around the loop.",
+    ]
+    if not all(ok for _n, _t, ok in pi_case):
+        return failed("a branch of beta_i = pi is not excluded by the hypotheses", *lines)
+    return argued("case analysis on one great circle (branches solved by SymPy, the geometric "
+                  "reduction to them argued) + linear algebra (SymPy solve)", *lines)
+
+
+def _beta_pi_case():
+    """The branches of (i), beta_i = pi with alpha_i = pi, each solved with A + B = C + D:
+    ``[(branch, what the solution breaks, excluded?)]``."""
+    A, B, C, D = sp.symbols("A B C D", real=True)
+    hyps = [A > 0, B > 0, C > 0, D > 0, A + B < sp.pi]
+    out = []
+    for name, eq, unknowns in (("C = A + B + D", sp.Eq(C, A + B + D), (C, D)),
+                               ("C = 2 pi - (A + B + D)", sp.Eq(C, 2 * sp.pi - (A + B + D)),
+                                (C, A))):
+        sols = sp.solve([eq, sp.Eq(A + B, C + D)], unknowns, dict=True)
+        broken = [[h for h in hyps if h.subs(sol) == sp.false] for sol in sols]
+        ok = all(broken)
+        text = "; ".join(f"{sol} breaks {', '.join(sp.sstr(h) for h in b) or 'nothing'}"
+                         for sol, b in zip(sols, broken)) or "no solution"
+        out.append((name, text, ok))
+    return out
 
 
 @LEMMA.step("mobius.loop", equation="eq:sp-para-loop",

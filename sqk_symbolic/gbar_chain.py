@@ -20,6 +20,7 @@ from .void import (Derivation, PRINTED, _ok, _alg, _LEN_RELS, _LEN_GENS, A, B, C
 
 __all__ = [
     "gbar_form", "compact_state", "gbar_prime_form", "gi", "dgi", "ddg", "kgbar", "ddgi",
+    "void_hypotheses",
 ]
 
 # ---------------------------------------------------------------- gbar and its derivatives
@@ -121,35 +122,68 @@ def gbar_prime_form():
     return Derivation(_ok(chain == 0 and db.status == "proved"), "chain rule + step slit.dbeta", lines)
 
 
+_VOID_SYMBOLS = (alpha, beta, gamma, delta, A, B, C, D)
+#: the same names without SymPy assumptions (the hypotheses below are the only facts used)
+_PLAIN = {v: sp.Symbol(v.name) for v in _VOID_SYMBOLS}
+
+
+def void_hypotheses():
+    """The hypotheses of a deployed convex void, as strict linear inequalities: the four angles
+    in (0, pi) (open deployment range) and the scaled lengths A, B, C, D in (0, pi)."""
+    from .signs import Hypotheses
+
+    return Hypotheses([h for v in _PLAIN.values() for h in (0 < v, v < sp.pi)])
+
+
+def _sign_lines(expr, want):
+    from .signs import sign
+
+    sg, trace = sign(expr.xreplace(_PLAIN), void_hypotheses())
+    return sg == want, [f"sign calculus, hypotheses {', '.join(s_ + ' in (0, pi)' for s_ in ('alpha', 'beta', 'gamma', 'delta', 'A', 'B', 'C', 'D'))}:",
+                        *("  " + t_ for t_ in trace)]
+
+
 @lru_cache(maxsize=None)
 def gi():
     """eq:supp-sp-gi: g_i(y) = gbar(-y) from cos(alpha_i) = -cos(beta_{i+1})."""
     y = sp.Symbol("y")
     G = sp.Function("gbar")
+    b_next = sp.Symbol("beta_next")
+    # eq:supp-cosalphai: alpha_i = pi - beta_{i+1} at the shared hinge (panel angles sum to pi)
+    cos_alpha_i = sp.cos(sp.pi - b_next)
+    step1 = sp.simplify(cos_alpha_i + sp.cos(b_next))
+    # eq:cb for slit i, cos(beta_i) = gbar(cos(alpha_i)), as a function of y = cos(beta_{i+1})
+    composed = G(cos_alpha_i).subs(sp.cos(b_next), y)
+    step2 = sp.simplify(composed - G(-y))
     lines = (
-        "cos(beta_i) = gbar(cos(alpha_i)) (eq:cb) and cos(alpha_i) = -cos(beta_{i+1}) (eq:supp-cosalphai,",
-        "alpha_i = pi - beta_{i+1}), so cos(beta_i) = gbar(-cos(beta_{i+1})) =: g_i(cos(beta_{i+1})).",
-        f"g_i(y) = {G(-y)}  (composition; nothing to simplify).",
+        "cos(beta_i) = gbar(cos(alpha_i)) (eq:cb) and alpha_i = pi - beta_{i+1} (eq:supp-cosalphai).",
+        f"cos(pi - beta_{{i+1}}) + cos(beta_{{i+1}}) = {step1}  (SymPy)",
+        f"gbar(cos(alpha_i)) - gbar(-y) with y = cos(beta_{{i+1}}) = {step2}  (SymPy, gbar undefined)",
+        "so cos(beta_i) = gbar(-cos(beta_{i+1})) =: g_i(cos(beta_{i+1})).",
     )
-    return Derivation("proved", "composition of eq:cb with eq:supp-cosalphai", lines)
+    return Derivation(_ok(step1 == 0 and step2 == 0),
+                      "exact substitution with gbar an undefined function (SymPy)", lines)
 
 
 @lru_cache(maxsize=None)
 def dgi():
     """eq:supp-sp-dgi and main-text eq:sp-dfi (sign), g_i' > 0."""
-    y = sp.Symbol("y")
+    y, t = sp.Symbol("y"), sp.Symbol("t")
     G = sp.Function("gbar")
     d1 = sp.diff(G(-y), y)
+    chain = sp.simplify(d1 + sp.Subs(sp.Derivative(G(t), t), t, -y))
     # main text: g_i' = -gbar'(-y) = +s_D sin beta sin delta / (s_B sin alpha sin gamma)
     sign = sp.cancel(-PRINTED["eq:supp-sp-dg"] - PRINTED["eq:sp-dfi"])
+    positive, sl = _sign_lines(PRINTED["eq:sp-dfi"], "positive")
     lines = (
-        f"d/dy gbar(-y) = {sp.sstr(d1).replace('Subs(Derivative(gbar(_xi_1), _xi_1), _xi_1, -y)', 'gbar′(-y)')}"
+        f"d/dy gbar(-y) + gbar'(-y) = {chain}  (SymPy, gbar an undefined function)"
         "  => g_i'(y) = -gbar'(-y)  (eq:supp-sp-dgi).",
         f"-[eq:supp-sp-dg] - [main text eq:sp-dfi] = {sign}: the main text's positive sign is the minus of",
         "eq:supp-sp-dgi applied to the negative gbar'; consistent.",
-        "g_i' > 0 (exact sign): sin of lengths in (0, pi) and of angles in (0, pi) are positive.",
+        "g_i' = [eq:sp-dfi] > 0:", *sl,
     )
-    return Derivation(_ok(sign == 0), "chain rule (SymPy) + sign comparison", lines)
+    return Derivation(_ok(chain == 0 and sign == 0 and positive),
+                      "chain rule (SymPy, undefined function) + computed sign argument", lines)
 
 
 @lru_cache(maxsize=None)
@@ -185,26 +219,25 @@ def ddg():
 
 @lru_cache(maxsize=None)
 def kgbar():
-    """eq:kgbar: kbar_g > 0 (exact sign argument)."""
+    """eq:kgbar: kbar_g > 0 (computed sign argument on the open deployment range)."""
+    positive, sl = _sign_lines(PRINTED["eq:kgbar"], "positive")
     lines = (
-        "kbar_g = sin(beta) sin(delta) sin(D) / (sin^2(alpha) sin^2(gamma) sin^2(B) sin(C)).",
-        "On the open deployment range all angles are in (0, pi) and all scaled lengths in (0, pi):",
-        "every sine is > 0, so numerator > 0 and denominator > 0: kbar_g > 0.",
+        f"kbar_g = {sp.sstr(PRINTED['eq:kgbar'])}.",
+        *sl,
         "(At alpha, gamma -> 0 or pi, i.e. the ends of the range, kbar_g is not defined.)",
     )
-    return Derivation("proved", "exact sign argument (product of positive factors)", lines)
+    return Derivation(_ok(positive), "computed sign argument (sqk_symbolic.signs)", lines)
 
 
 @lru_cache(maxsize=None)
 def ddgi():
     """eq:supp-sp-ddgi: g_i''(y) = gbar''(-y)."""
-    y = sp.Symbol("y")
+    y, t = sp.Symbol("y"), sp.Symbol("t")
     G = sp.Function("gbar")
     d2 = sp.diff(G(-y), y, 2)
-    t = sp.Symbol("t")
-    ok = sp.simplify(d2.doit().subs(G, sp.Lambda(t, t**3)) - 6 * (-y)) == 0
+    diff = sp.simplify(d2 - sp.Subs(sp.Derivative(G(t), (t, 2)), t, -y))
     lines = (
-        "g_i(y) = gbar(-y) => g_i''(y) = (-1)^2 gbar''(-y) = gbar''(-y)   (chain rule twice; SymPy: "
-        f"{sp.sstr(d2)}).",
+        "g_i(y) = gbar(-y) => g_i''(y) = (-1)^2 gbar''(-y) = gbar''(-y)   (chain rule twice).",
+        f"d^2/dy^2 gbar(-y) - gbar''(-y) = {diff}  (SymPy, gbar an undefined function)",
     )
-    return Derivation(_ok(ok), "chain rule (SymPy)", lines)
+    return Derivation(_ok(diff == 0), "chain rule (SymPy, undefined function)", lines)

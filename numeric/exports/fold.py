@@ -59,8 +59,8 @@ import numpy as np
 
 from numeric.input.numbers import real_input_float
 
-__all__ = ["to_fold", "write_fold", "from_fold", "validate_fold", "FOLD_SPEC", "HINGE_TOL",
-           "MAX_FRAMES"]
+__all__ = ["to_fold", "write_fold", "from_fold", "validate_fold", "check_fold_path", "FOLD_SPEC",
+           "HINGE_TOL", "MAX_FRAMES"]
 
 #: FOLD specification version written in ``file_spec``
 FOLD_SPEC = 1.1
@@ -113,8 +113,12 @@ def _corner_array(corners, n_panels, what):
 def _frames_arg(frames):
     if frames is None:
         return []
+    try:
+        ndim = np.ndim(frames)
+    except (TypeError, ValueError):
+        ndim = None
     if isinstance(frames, (str, bytes, bytearray, dict)) or not hasattr(frames, "__len__") \
-            or np.ndim(frames) != 1:
+            or ndim != 1:
         raise ValueError(f"frames must be None or a non-empty sequence of cos(omega) values "
                          f"in [-1, 1], got {type(frames).__name__}")
     if not 1 <= len(frames) <= MAX_FRAMES:
@@ -202,7 +206,11 @@ def to_fold(obj, frames=None, hinge_tol=HINGE_TOL):
     Layout, orientation and custom keys: module docstring.
     """
     tess, key_corners, cos_key, residual = _source(obj)
-    tol = float(real_input_float(hinge_tol, "hinge_tol", "[0, 1e-3]"))
+    tol = real_input_float(hinge_tol, "hinge_tol", "[0, 1e-3]")
+    if np.ndim(tol) != 0:
+        raise ValueError(f"hinge_tol must be one real number in [0, 1e-3], got an array of "
+                         f"shape {np.shape(tol)}")
+    tol = float(tol)
     if not 0 <= tol <= 1e-3:
         raise ValueError(f"hinge_tol must be a finite real number in [0, 1e-3], got {tol!r}")
     cos_frames = _frames_arg(frames)
@@ -211,6 +219,7 @@ def to_fold(obj, frames=None, hinge_tol=HINGE_TOL):
     M, N, K = int(tess.M), int(tess.N), float(tess.K)
     if n_panels != M * N:
         raise ValueError(f"obj has {n_panels} panels, expected M*N = {M * N}")
+    pairs = _hinge_pairs(tess, n_panels)
     states = [_corner_array(key_corners, n_panels, "obj corners")]
     frame_meta = []
     for k, c in enumerate(cos_frames):
@@ -222,7 +231,6 @@ def to_fold(obj, frames=None, hinge_tol=HINGE_TOL):
         gaps = [abs(float(r)) for r in conf.residuals]
         frame_meta.append((float(conf.cos_omega), max(gaps, default=0.0)))
     scale = max(float(np.max(np.abs(s))) for s in states) or 1.0
-    pairs = _hinge_pairs(tess, n_panels)
     ids, nv, open_hinges = _topology(n_panels, pairs, states, tol * scale)
     faces = ids.tolist()
     ev, ef, fe = _edges(faces)
@@ -265,8 +273,9 @@ def to_fold(obj, frames=None, hinge_tol=HINGE_TOL):
     return doc
 
 
-def _path_arg(path):
-    """The checked output path (a str), before anything is computed."""
+def check_fold_path(path):
+    """The checked output ``path`` as a str (str or os.PathLike, not a directory, in an
+    existing writable directory), or ValueError naming ``path``; nothing is written."""
     if isinstance(path, (bytes, bytearray)) or not isinstance(path, (str, os.PathLike)):
         raise ValueError(f"path must be a file path (str or os.PathLike), got "
                          f"{type(path).__name__}")
@@ -289,7 +298,7 @@ def write_fold(obj, path, frames=None, hinge_tol=HINGE_TOL):
     ``path`` (str or os.PathLike, in an existing writable directory, not a directory) is
     checked before anything is computed.
     """
-    p = _path_arg(path)
+    p = check_fold_path(path)
     text = json.dumps(to_fold(obj, frames=frames, hinge_tol=hinge_tol), allow_nan=False)
     with open(p, "w") as fh:
         fh.write(text)
@@ -304,8 +313,12 @@ def _is_int(v):
 
 
 def _is_real(v):
-    return (isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
-            and math.isfinite(v))
+    if not isinstance(v, numbers.Real) or isinstance(v, (bool, np.bool_)):
+        return False
+    try:
+        return math.isfinite(float(v))
+    except OverflowError:
+        return False
 
 
 def _list(doc, key, where):
@@ -366,7 +379,7 @@ def _check_edges(frame, faces, nv, spec, where):
         if key in index:
             raise ValueError(f"{where}edges_vertices[{e}] repeats edge {index[key]}")
         index[key] = e
-        if ea[e] not in _ASSIGNMENTS[spec]:
+        if not isinstance(ea[e], str) or ea[e] not in _ASSIGNMENTS[spec]:
             raise ValueError(f"{where}edges_assignment[{e}] = {ea[e]!r} is not one of "
                              f"{sorted(_ASSIGNMENTS[spec])} (file_spec {spec})")
     sides = [[] for _ in ev]                       # (face, +1 along the edge / -1 against)
@@ -386,7 +399,7 @@ def _check_edges(frame, faces, nv, spec, where):
         if len(s) == 2 and s[0][1] == s[1][1]:
             raise ValueError(f"{where}faces {s[0][0]} and {s[1][0]} traverse edge {e} in the "
                              f"same direction: inconsistent orientation")
-    _check_edge_extras(frame, faces, ev, ea, sides, index, where)
+    return ev, ea, sides, index
 
 
 def _check_edge_extras(frame, faces, ev, ea, sides, index, where):
@@ -418,6 +431,8 @@ def _check_edge_extras(frame, faces, ev, ea, sides, index, where):
             raise ValueError(f"{where}edges_faces has {len(efs)} entries for {len(ev)} edges")
         for e, s in enumerate(sides):
             got = efs[e] if isinstance(efs[e], list) else None
+            if got is not None and not all(f is None or _is_int(f) for f in got):
+                got = None
             if got is None or sorted(f for f in got if f is not None) != sorted(f for f, _ in s):
                 raise ValueError(f"{where}edges_faces[{e}] must list the faces "
                                  f"{sorted(f for f, _ in s)} of that edge, got {efs[e]!r}")
@@ -431,17 +446,19 @@ def _check_geometry(coords, faces, K, where):
             raise ValueError(f"{where}vertices_coords[{k}]: K = 0, vertices must lie in the "
                              f"plane z = 0")
     else:
-        r = np.linalg.norm(coords, axis=1) * math.sqrt(K)
-        bad = np.nonzero(np.abs(r - 1) > 1e-9)[0]
+        with np.errstate(all="ignore"):
+            r = np.linalg.norm(coords, axis=1) * math.sqrt(K)
+        bad = np.nonzero(~(np.abs(r - 1) <= 1e-9))[0]
         if len(bad):
             raise ValueError(f"{where}vertices_coords[{int(bad[0])}] is not on the sphere of "
                              f"radius 1/sqrt(K) = {1 / math.sqrt(K)!r} about the origin")
     pts = coords[np.asarray(faces)]                                 # (F, 4, 3)
-    normal = np.cross(pts, np.roll(pts, -1, axis=1)).sum(axis=1)    # Newell (twice area)
-    out = normal[:, 2] if K == 0 else np.einsum("fk,fk->f", normal, pts.mean(axis=1))
-    size = np.linalg.norm(normal, axis=1) * (1.0 if K == 0 else
-                                             np.linalg.norm(pts.mean(axis=1), axis=1))
-    bad = np.nonzero(~(out > 1e-12 * np.maximum(size, 1e-300)))[0]
+    with np.errstate(all="ignore"):
+        normal = np.cross(pts, np.roll(pts, -1, axis=1)).sum(axis=1)    # Newell: 2 x area
+        out = normal[:, 2] if K == 0 else np.einsum("fk,fk->f", normal, pts.mean(axis=1))
+        size = np.linalg.norm(normal, axis=1) * (1.0 if K == 0 else
+                                                 np.linalg.norm(pts.mean(axis=1), axis=1))
+        bad = np.nonzero(~(out > 1e-12 * np.maximum(size, 1e-300)))[0]
     if len(bad):
         f = int(bad[0])
         side = "+z" if K == 0 else "away from the centre"
@@ -453,8 +470,9 @@ def _check_geometry(coords, faces, K, where):
 def _check_frame(frame, K, spec, where):
     coords = _check_coords(frame, where)
     faces = _check_faces(frame, len(coords), where)
-    _check_edges(frame, faces, len(coords), spec, where)
+    edges = _check_edges(frame, faces, len(coords), spec, where)
     _check_geometry(coords, faces, K, where)
+    _check_edge_extras(frame, faces, *edges, where)
     ids = frame.get("faces_sqk:panelId")
     if ids is not None and (not isinstance(ids, list) or len(ids) != len(faces) or not all(
             isinstance(p, list) and len(p) == 2 and all(map(_is_int, p)) for p in ids)):
@@ -547,7 +565,7 @@ def from_fold(doc):
     ``faces_vertices[f]`` in order, so ``from_fold(to_fold(x))["corners"]`` are the corners of
     ``x`` (hinge corners: the mean of their two images, equal to rounding).
     """
-    frames = _frames(doc)
+    frames = _frames(_as_doc(doc))
     key, coords, faces = frames[0]
     ids = key.get("faces_sqk:panelId")
 
@@ -560,8 +578,7 @@ def from_fold(doc):
 
     return {"corners": corners(coords, faces),
             "panel_ids": None if ids is None else [tuple(p) for p in ids],
-            "K": float(_as_doc(doc)["sqk:K"]) if isinstance(doc, dict) else float(
-                key["sqk:K"]),
+            "K": float(key["sqk:K"]),
             "cos_omega": cos(key),
             "frames": [{"corners": corners(c, f), "cos_omega": cos(fr)}
                        for fr, c, f in frames[1:]]}

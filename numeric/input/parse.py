@@ -22,10 +22,10 @@ but would be a rational of 10**21 digits).
 1.0471975511965976
 >>> parse_exact("1/sqrt(2)")
 sqrt(2)/2
->>> parse_number("__import__('os')")  # doctest: +ELLIPSIS
+>>> parse_number("open('f')")  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-numeric.input.parse.ExpressionError: unsupported syntax in "__import__('os')": only numbers, ...
+numeric.input.parse.ExpressionError: unsupported syntax in "open('f')": only numbers, ...
 """
 from __future__ import annotations
 

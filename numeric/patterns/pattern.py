@@ -92,6 +92,13 @@ class Tessellation(SquarePattern):
 
         return obj_text(self.corners(), self.panel_ids)
 
+    def to_fold(self, frames=None, **kw):
+        """The pattern as a FOLD document (:func:`numeric.exports.fold.to_fold`); ``frames``:
+        cos(omega) values of deployed states exported as ``file_frames``."""
+        from numeric.exports.fold import to_fold
+
+        return to_fold(self, frames=frames, **kw)
+
     def plot(self, path, view="pattern", title=None):
         """PNG of the undeployed panels (``view`` = "pattern" or "3d")."""
         from numeric.exports.export import plot

@@ -144,6 +144,13 @@ class Configuration:
 
         return obj_text(self.corners, self.panel_ids)
 
+    def to_fold(self, frames=None, **kw):
+        """The configuration as a FOLD document (:func:`numeric.exports.fold.to_fold`);
+        ``frames``: cos(omega) values of further states exported as ``file_frames``."""
+        from numeric.exports.fold import to_fold
+
+        return to_fold(self, frames=frames, **kw)
+
     def plot(self, path, view="3d", title=None):
         """PNG of the deployed panels (``view`` = "3d" or "pattern")."""
         from numeric.exports.export import plot

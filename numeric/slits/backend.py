@@ -7,11 +7,11 @@ contexts (``fp``/``mp``/``iv``) a backend provides
 * constants ``zero, one, two, half, inf, pi``, the unit roundoff ``eps`` and the working
   ``precision`` in bits;
 * ``convert(x)`` (alias ``mpf``): a number in the backend's representation;
-* elementary functions ``sqrt, sin, cos, atan2`` and ``isfinite``;
+* elementary functions ``sqrt, sin, cos, atan2`` and the tests ``isfinite``, ``isnan``;
 * branch selection that is valid for a whole array: ``where(cond, a, b)`` (both branches are
   computed by the caller, so a kernel guards every denominator instead of relying on a
-  short-circuit), ``max0(x) = max(x, 0)``, ``minimum(a, b)``, ``maximum(a, b)`` and
-  ``any(cond)``;
+  short-circuit), ``max0(x) = max(x, 0)``, ``minimum(a, b)``, ``maximum(a, b)``,
+  ``logical_or(a, b)`` and ``any(cond)``;
 * compensated sums for numbers kept as an unevaluated pair ``hi + lo`` (a double-double in
   float64): ``split(x, offset=0)`` rounds a high-precision ``x - offset`` to ``(hi, lo)``,
   ``dd_add(hi, lo, x) = (hi + x) + lo`` and ``dd_sub(hi, lo, x) = (hi - x) + lo``.  Backends
@@ -66,10 +66,10 @@ class Float64Backend(Backend):
         self.name = "float64-scalar" if scalar else "float64"
         if scalar:
             self.sqrt, self.sin, self.cos = math.sqrt, math.sin, math.cos
-            self.atan2, self.isfinite = math.atan2, math.isfinite
+            self.atan2, self.isfinite, self.isnan = math.atan2, math.isfinite, math.isnan
         else:
             self.sqrt, self.sin, self.cos = np.sqrt, np.sin, np.cos
-            self.atan2, self.isfinite = np.arctan2, np.isfinite
+            self.atan2, self.isfinite, self.isnan = np.arctan2, np.isfinite, np.isnan
             self.minimum, self.maximum, self.where = np.minimum, np.maximum, np.where
             self.any, self.logical_or = np.any, np.logical_or
 
@@ -151,7 +151,8 @@ class MpBackend(Backend):
         self.two, self.half = ctx.mpf(2), ctx.mpf(0.5)
         self.inf = ctx.inf
         self.pi = ctx.pi
-        self.sin, self.cos, self.atan2, self.isfinite = ctx.sin, ctx.cos, ctx.atan2, ctx.isfinite
+        self.sin, self.cos, self.atan2 = ctx.sin, ctx.cos, ctx.atan2
+        self.isfinite, self.isnan = ctx.isfinite, ctx.isnan
         mk, msqrt = ctx.make_mpf, libmp.mpf_sqrt
 
         def sqrt(x):

@@ -224,7 +224,7 @@ def chain_jet(bk, cfs, t, v0=None, dU0=None, order=2):
 
 
 def _nan_to_inf(bk, r):
-    nan = r != r
+    nan = bk.isnan(r)
     return bk.where(nan, bk.inf, r) if bk.any(nan) else r
 
 

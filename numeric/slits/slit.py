@@ -78,8 +78,9 @@ Moebius slits (a = c, b = d) use eq:gei / eq:sp-gei-para instead: N0 = 2P, e0 = 
 e1 = P - Q = -K s_a s_b, h0 = Q, h1 = P, no root (P = cos^2(l sqrt K),
 Q = cos^2((a-b) sqrt K/2)).
 
-Accuracy (float64 vs 60 digits; tests/slits/test_slit.py, test_backend.py and a seeded scan of general,
-kite, thin, near-pi slits and K in {0, 1e-30, 1e-8, 0.3, 1, 3}): gbar to <= 6e-16 absolute,
+Accuracy (float64 vs 60 digits; tests/slits/test_slit.py, tests/slits/test_backend.py and a
+seeded scan of general, kite, thin, near-pi slits and K in {0, 1e-30, 1e-8, 0.3, 1, 3}):
+gbar to <= 6e-16 absolute,
 gbar', gbar'' to <= 1e-14 relative on the whole domain including the compact end x = 1 and
 points 1e-14 (relative) from the far end x_min: the zero of q at gamma = pi is kept exact by
 writing qa - qb u = qb ((Uq - 1) + x) with Uq - 1 as a double-double, and alpha = pi is
@@ -89,8 +90,14 @@ to 0, which happens only for nearly-Moebius slits at alpha -> pi (absolute error
 ~1e-16/beta).  mpmath evaluation adds ``GUARD_DIGITS`` and rounds once.
 
 Input lengths and K are stored exactly (floats as their exact binary value, strings parsed
-by the safe grammar of :mod:`numeric.input.parse`, SymPy numbers kept symbolic and evaluated at each
-precision).  Closure a + b = c + d is checked exactly; a float slit that closes only up to
+by the safe grammar of :mod:`numeric.input.parse`, SymPy numbers kept symbolic and evaluated
+at each precision).
+
+Layout: the formulas live once in :mod:`numeric.slits.kernel`, written against the backends of
+:mod:`numeric.slits.backend` (float64 arrays, float64 scalars, mpmath); the coefficients are
+transcribed once in :mod:`numeric.slits.coefficients`; this module validates input, chooses
+the backend and rounds results.  Vectorised float64 input runs in chunks of ``_CHUNK``
+points.  Closure a + b = c + d is checked exactly; a float slit that closes only up to
 a few ulps is *snapped*: d := a + b - c (exactly), ``slit.snapped`` is True.
 """
 from __future__ import annotations
@@ -151,8 +158,9 @@ class Slit:
     Methods take ``dps=None`` (float64; numpy arrays vectorised) or an int (mpmath, ``dps``
     correct digits).  At the far domain end x_lo (alpha = pi or gamma = pi; q = 0) the
     derivatives diverge: ``gbar_prime(x_lo) = -inf``, ``gbar_second(x_lo) = +inf`` (float
-    ``-inf``/``inf``, mpmath ``-inf``/``+inf``); x_lo is the end as returned by
-    :meth:`domain` at any precision.
+    ``-inf``/``inf``, mpmath ``-inf``/``+inf``), for x_lo as :meth:`domain` returns it at the
+    same precision (``dps=None``: the float end; ``dps``: the end rounded to dps digits);
+    mpmath evaluates any other input as given.
 
     >>> s = Slit(0.5, 0.4, 0.45, 0.45)
     >>> round(float(s.gbar(1.0)), 12)          # compact state: beta = pi
@@ -383,44 +391,37 @@ class Slit:
 
     def _mp_limits(self, ctx, cf, dps):
         """Cached per precision: (lo, lower acceptance bound for exact / float input, upper
-        bound of the end test for exact / float input, the float64 end, the dps end, the
-        allowed-range text) as raw mpf tuples (texts as str)."""
+        bound of the end test, the end rounded to dps digits, the allowed-range text); raw
+        mpf tuples (text as str)."""
         key = ("lim", ctx.prec, dps, self._force_general)
         lim = self._cache.get(key)
         if lim is None:
             lo = 1 - cf.U
             tol = ctx.mpf(10) ** (-dps) * 4
             tol_f = max(tol, ctx.mpf(2) ** -51)
-            try:
-                lo_f = 1.0 - self._coeffs_float().U
-                # (lo_f = 1.0: both ends round to the compact one, which wins)
-                lo_f = ctx.mpf(lo_f)._mpf_ if lo_f < 1.0 else None
-            except ValueError:  # sides beyond the float64 range: no float end
-                lo_f = None
             scale = 1 + abs(lo)
             lim = self._cache[key] = (
                 lo._mpf_, (lo - tol * scale)._mpf_, (lo - tol_f * scale)._mpf_,
-                (lo + tol * scale)._mpf_, (lo + tol_f * scale)._mpf_, lo_f,
-                ctx.convert(result(lo, dps))._mpf_,
+                (lo + tol * scale)._mpf_, ctx.convert(result(lo, dps))._mpf_,
                 f"the feasible domain [{mpmath.nstr(lo, 12)}, 1] of {self!r}")
         return lim
 
     def _in_mp(self, ctx, x, dps, want_end=False):
-        """(backend, coefficients, u, v, dU, at_end) in ctx; x equal to the domain end as
-        returned by :meth:`domain` (float or ``dps``) is the end itself."""
+        """(backend, coefficients, u, v, dU, at_end) in ctx.  x is the far end itself if it
+        is at or below the working-precision end, or equals the end as :meth:`domain`
+        returns it at this ``dps``; any other input (also a float) is evaluated as given
+        (float input may lie up to its own rounding below the end: it is clipped)."""
         cf = self._coeffs_ctx(ctx)
         bk = mp_backend(ctx)
-        lo_r, below, below_f, near, near_f, lo_f, lo_d, allowed = self._mp_limits(ctx, cf, dps)
+        lo_r, below, below_f, near, lo_d, allowed = self._mp_limits(ctx, cf, dps)
         mk = ctx.make_mpf
         xv = real_input_mp(ctx, x, _X_NAME, allowed)
-        is_float = isinstance(x, (float, np.floating))
         lo = mk(lo_r)
-        if xv > 1 or xv < mk(below_f if is_float else below):
+        if xv > 1 or xv < mk(below_f if isinstance(x, (float, np.floating)) else below):
             raise ValueError(f"{_X_NAME} = {mpmath.nstr(xv, 12)} outside {allowed}")
         end = want_end and xv <= lo
-        if want_end and not end and xv < mk(near_f if is_float else near):
-            end = (xv == mk(lo_d) and xv < 1) or (is_float and lo_f is not None
-                                                  and xv == mk(lo_f))
+        if want_end and not end and xv < mk(near):
+            end = xv == mk(lo_d) and xv < 1
         if xv < lo:
             xv = lo
         return (bk, cf) + _k.slit_inputs(bk, cf, xv) + (_end(cf, end),)

@@ -14,6 +14,8 @@ pinned to one thread, growth exponents, and the machine the numbers come from.
 """
 from __future__ import annotations
 
+import importlib.metadata
+
 import contextlib
 import math
 import os
@@ -121,8 +123,8 @@ def _cpu_model():
 
 def _version(module):
     try:
-        return __import__(module).__version__
-    except (ImportError, AttributeError):
+        return importlib.metadata.version(module)
+    except importlib.metadata.PackageNotFoundError:
         return None
 
 

@@ -76,6 +76,8 @@ def build_parser(cmd, prog=None):
     p.add_argument("--out", type=output_path, metavar="FILE", help="write a JSON file")
     p.add_argument("--png", type=output_path, metavar="FILE", help="write a PNG plot")
     p.add_argument("--obj", type=output_path, metavar="FILE", help="write a Wavefront OBJ file")
+    p.add_argument("--fold", type=output_path, metavar="FILE",
+                   help="write a FOLD file (the origami community's JSON format)")
     p.add_argument("--view", choices=("pattern", "3d"), default=None,
                    help="PNG view (default: pattern for 'pattern', 3d for deploy and design)")
     p.add_argument("--states", action="store_true",
@@ -138,6 +140,10 @@ def _run(cmd, args):
             plot(tess.deploy(c).corners, tess.K, args.png, view=args.view or "3d",
                  title=f"designed, cos(omega*) = {c:.6g}")
         doc = json.loads(tess.to_json())
+    if args.fold:
+        from numeric.exports.fold import write_fold
+
+        write_fold(cfg if cmd == "deploy" else tess, args.fold)
     if args.states:
         info["compatible_states"] = [float(x) for x in tess.compatible_states()]
     if doc is not None and args.out:

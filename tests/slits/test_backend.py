@@ -78,7 +78,7 @@ def test_vector_and_scalar_float_backends_agree(p):
 def test_far_end_gives_signed_infinities_in_both_backends(sl):
     """At x_lo (alpha or gamma = pi: q = 0, a square-root branch point of gbar, so
     d gbar/dx = -inf there) gbar' = -inf and gbar'' = +inf, for x_lo as returned by domain()
-    at either precision; unless x_lo rounds to the compact end 1.0 in float64."""
+    at the same precision; unless x_lo rounds to the compact end 1.0 in float64."""
     s = Slit(*sl.args)
     if s.is_mobius:  # (a generic draw can be a parallelogram) no branch point
         return
@@ -86,9 +86,10 @@ def test_far_end_gives_signed_infinities_in_both_backends(sl):
     lo_m, _ = s.domain(dps=30)
     if lo_f < 1.0:
         assert s.gbar_prime(lo_f) == -math.inf and s.gbar_second(lo_f) == math.inf
-        assert s.gbar_prime(lo_f, dps=30) == -mpmath.inf
-        assert s.gbar_second(lo_f, dps=30) == mpmath.inf
         assert s.gbar_prime(np.array([lo_f]))[0] == -math.inf
+        # mpmath evaluates the float as given: at or beyond the end -inf, else finite < 0
+        g1 = s.gbar_prime(lo_f, dps=30)
+        assert g1 < 0 and (g1 == -mpmath.inf) == (lo_f <= lo_m)
     assert s.gbar_prime(lo_m, dps=30) == -mpmath.inf
     assert s.gbar_second(lo_m, dps=30) == mpmath.inf
     # the value there is finite: gbar(x_lo) = cos(beta) in [-1, 1]
@@ -212,7 +213,7 @@ def test_kernel_runs_unchanged_on_each_backend():
 
 
 def test_backend_interface_is_complete():
-    names = ("sqrt", "sin", "cos", "atan2", "isfinite", "where", "max0", "minimum", "maximum",
+    names = ("sqrt", "sin", "cos", "atan2", "isfinite", "isnan", "where", "max0", "minimum", "maximum",
              "any", "logical_or", "split", "dd_add", "dd_sub", "errstate", "convert", "mpf",
              "zero", "one", "two", "half", "inf", "pi", "eps", "precision")
     with working(20) as ctx:

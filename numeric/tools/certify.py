@@ -1,0 +1,555 @@
+"""Ball-arithmetic certificate of the sign facts behind gbar'' > 0 (SM Sec. III).
+
+In scaled variables F = f sqrt(K), L = l sqrt(K) and ellipse angles th1 in (0, pi),
+th2 in (-pi, 0) (eq:fandx), the bracket of eq:supp-sp-ddg equals
+(sin^2 F - sin^2 L)/(sin th1 sin th2) * N / D (eq:supp-sp-ddgp) with
+
+    N = t1 cos^2 L + t2 sin^2 L,   D = t3 cos^2 L + t4 sin^2 L,
+
+and t1..t4 as printed in eq:supp-sp-tfi.  :func:`certify_convexity` covers a 4-D box of
+(F, L, th1, th2) by sub-boxes, found by adaptive bisection, each with a verdict that python-flint
+``arb`` balls establish:
+
+* ``"positive"``: lower bounds of N and of D over the box are > 0;
+* ``"excluded"``: either L - F <= margin everywhere in the box (a thin slit, outside the
+  certified domain), or no point of the box is a convex void: the criterion of the convexity
+  domain, G = tan F cos L (k2 sin th1 - k1 sin th2) - sin L |sin(th1 - th2)| > 0, fails
+  everywhere (G's upper bound is <= 0);
+* ``"boundary"``: the box meets the boundary G = 0 of the convex voids, where D -> 0 and no
+  box is "positive"; N > 0 is certified on the whole box and D > 0 at its convex points follows
+  from the exact factorisation D = cos^2 F (M - sin L |S12|)(M + sin L |S12|),
+  M = tan F cos L (k2 sin th1 - k1 sin th2) > 0 (expand: sin^2 F = tan^2 F cos^2 F).
+
+Enclosures.  N and D are affine in u = sin^2 L, which is increasing in L on [0, pi/2], so their
+extremes over an L-interval are at its two ends; at each end the enclosure over (F, th1, th2)
+is the mean-value form f(c) + sum_i df/dx_i(X) (X_i - c_i) (gradients by forward
+differentiation in ball arithmetic), intersected with the plain ball evaluation.  G is
+decreasing in L (tan F cos L and -sin L both decrease), so its maximum is at the lower L end.
+
+The certificate (a JSON-ready dict, see :func:`certify_convexity`) is re-checked by the separate
+checker ``python -m proofs.certificate check FILE``, which recomputes every verdict with its
+own transcription and checks the exact cover of the domain.  Command line::
+
+    sqk certify convexity --box F=0.05:0.5,L=0.06:pi/2-0.05,th1=0.05:pi-0.05,th2=-pi+0.05:-0.05 \\
+        --out cert.json
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from contextlib import contextmanager
+from fractions import Fraction
+
+import flint
+from flint import arb
+
+from numeric.input.parse import ExpressionError, parse_number
+
+__all__ = ["certify_convexity", "parse_box", "main", "NAMES", "FULL_DOMAIN", "DEFAULT_DOMAIN",
+           "TINY_DOMAIN", "DEFAULT_MARGIN", "EDGES", "PREC", "build_parser"]
+
+#: the coordinates of a box, in this order
+NAMES = ("F", "L", "th1", "th2")
+#: working precision of the balls (bits)
+PREC = 64
+#: points with L - F <= DEFAULT_MARGIN (thin slits, the edge L -> F) are outside the domain
+DEFAULT_MARGIN = 0.01
+#: the lemma's domain away from its degenerate edges
+FULL_DOMAIN = {"F": (0.05, 0.5), "L": (0.06, math.pi / 2 - 0.05),
+               "th1": (0.05, math.pi - 0.05), "th2": (-math.pi + 0.05, -0.05)}
+#: the default box of the command line (certified in about a minute)
+DEFAULT_DOMAIN = {"F": (0.2, 0.5), "L": (0.3, 1.2), "th1": (0.3, math.pi - 0.3),
+                  "th2": (-math.pi + 0.3, -0.3)}
+#: a box certified in a few seconds (tests, CI)
+TINY_DOMAIN = {"F": (0.3, 0.4), "L": (0.6, 0.9), "th1": (1.0, 1.6), "th2": (-2.2, -1.4)}
+
+EDGES = (
+    "Excluded edges (each makes a factor of N or D vanish, so bisection cannot converge there): "
+    "F -> 0 (t1, t3 and N(L=F) carry sin^2 F), L -> F (thin slits: N(L=F) = 4 sin^2F s1^2 s2^2 "
+    "[...] is small and points L < F, outside the lemma, have N < 0 nearby; the domain keeps "
+    "L - F > margin, boxes with L - F <= margin everywhere are excluded), L -> pi/2 together "
+    "with th1 - th2 -> pi (there t2 -> 0 and N -> t2 = 0; the domain keeps L bounded below "
+    "pi/2), th1 -> 0, pi and th2 -> 0, -pi (s1 s2 -> 0: N(L=F) -> 0).  The face th1 - th2 = pi "
+    "itself is not degenerate (t2 = t4 = 0 but N = t1 cos^2 L > 0, D = t3 cos^2 L > 0).  The "
+    "boundary G = 0 of the convex voids (D = 0 there) is not an edge of the domain: boxes that "
+    "meet it have verdict 'boundary' (N > 0 on the box; D > 0 on its convex points by the "
+    "factorisation D = cos^2F (M - sin L |S12|)(M + sin L |S12|), M > 0).")
+
+
+@contextmanager
+def _precision(bits):
+    """Ball precision ``bits`` inside the block; the previous precision is restored."""
+    old = flint.ctx.prec
+    flint.ctx.prec = bits
+    try:
+        yield
+    finally:
+        flint.ctx.prec = old
+
+
+# ---------------------------------------------------------------- forward differentiation
+
+class _Jet:
+    """A ball value with its gradient over (F, th1, th2) (balls, enclosing over the box)."""
+
+    __slots__ = ("v", "d")
+
+    def __init__(self, v, d):
+        self.v, self.d = v, d
+
+    def __add__(self, o):
+        if isinstance(o, _Jet):
+            return _Jet(self.v + o.v, [a + b for a, b in zip(self.d, o.d)])
+        return _Jet(self.v + o, self.d)
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return _Jet(-self.v, [-a for a in self.d])
+
+    def __sub__(self, o):
+        return self + (-o)
+
+    def __rsub__(self, o):
+        return (-self) + o
+
+    def __mul__(self, o):
+        if isinstance(o, _Jet):
+            return _Jet(self.v * o.v, [self.v * b + o.v * a for a, b in zip(self.d, o.d)])
+        return _Jet(self.v * o, [a * o for a in self.d])
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, o):
+        if isinstance(o, _Jet):
+            q = self.v / o.v
+            return _Jet(q, [(a - q * b) / o.v for a, b in zip(self.d, o.d)])
+        return _Jet(self.v / o, [a / o for a in self.d])
+
+
+def _sq_ball(x):
+    """x^2 for a ball, tight also when the ball contains 0."""
+    if x.contains(0) and not x.is_exact():
+        u = x.abs_upper()
+        return arb(0).union(u * u)
+    return x * x
+
+
+def _sq(x):
+    if isinstance(x, _Jet):
+        return _Jet(_sq_ball(x.v), [2 * x.v * a for a in x.d])
+    return _sq_ball(x)
+
+
+def _sqrt(x):
+    if isinstance(x, _Jet):
+        r = x.v.sqrt()
+        return _Jet(r, [a / (2 * r) for a in x.d])
+    return x.sqrt()
+
+
+def _abs_ball(x):
+    """|x| for a ball, tight also when the ball contains 0."""
+    if x > 0:
+        return x
+    if x < 0:
+        return -x
+    return arb(0).union(x.abs_upper())
+
+
+def _quantities(F, A, B, jets):
+    """t^f_1..t^f_4 (eq:supp-sp-tfi), m = k2 s1 - k1 s2, tan F and S12 = sin(th1 - th2), as
+    jets over the balls F, A = th1, B = th2 (``jets=True``) or as balls.
+
+    k^f_j = sqrt(cos^2 th_j + sin^2 th_j / cos^2 F), as printed."""
+    sF, cF = F.sin_cos()
+    tF = F.tan()
+    s1, c1 = A.sin_cos()
+    s2, c2 = B.sin_cos()
+    S12, C12 = (A - B).sin_cos()
+    if jets:
+        z = arb(0)
+        sF, cF, tF = _Jet(sF, [cF, z, z]), _Jet(cF, [-sF, z, z]), _Jet(tF, [1 + tF * tF, z, z])
+        s1, c1 = _Jet(s1, [z, c1, z]), _Jet(c1, [z, -s1, z])
+        s2, c2 = _Jet(s2, [z, z, c2]), _Jet(c2, [z, z, -s2])
+        S12 = _Jet(S12, [z, C12, -C12])
+    cF2 = _sq(cF)
+    k1 = _sqrt(_sq(c1) + _sq(s1) / cF2)
+    k2 = _sqrt(_sq(c2) + _sq(s2) / cF2)
+    m = k2 * s1 - k1 * s2
+    sF2, m2, a2, b2, S2 = _sq(sF), _sq(m), _sq(s1), _sq(s2), _sq(S12)
+    t1 = 4 * sF2 * _sq(tF) * m2 * a2 * b2 - sF2 * _sq(a2 - b2)
+    t2 = cF2 * (2 * a2 - S2 + 2 * b2) * S2
+    t3 = sF2 * m2
+    t4 = -cF2 * S2
+    return {"t1": t1, "t2": t2, "t3": t3, "t4": t4, "m": m, "tF": tF, "S12": S12}
+
+
+def _ball(lo, hi):
+    """The ball enclosing [lo, hi] (floats, exact)."""
+    return arb(lo).union(arb(hi)) if lo != hi else arb(lo)
+
+
+def _centre(lo, hi):
+    """A float inside [lo, hi]: the rounded midpoint."""
+    m = lo + (hi - lo) / 2
+    return m if lo <= m <= hi else lo
+
+
+def _mean_value(jet, centre, dx):
+    """Mean-value enclosure f(c) + sum_i grad_i(X) (X_i - c_i), intersected with ``jet.v``."""
+    enc = centre
+    for g, d in zip(jet.d, dx):
+        enc = enc + g * d
+    return enc.intersection(jet.v)
+
+
+def _widths(jet, r):
+    return [(abs(float(g.mid())) + float(g.rad())) * ri for g, ri in zip(jet.d, r)]
+
+
+def evaluate_box(box):
+    """Ball enclosures over ``box`` ({name: (lo, hi)} of floats, names :data:`NAMES`).
+
+    Keys: ``N_lo, N_hi, D_lo, D_hi`` (N, D over (F, th1, th2) at L = L_lo, L_hi; N and D are
+    affine in sin^2 L, so their range over the box is spanned by these), ``G`` (the convexity
+    function at L_lo, where it is largest), ``M`` (tan F cos L m at L_hi, where it is smallest),
+    ``G_line`` (G at the centre of (F, th1, th2), at L_lo and L_hi: two point balls) and the
+    split scores ``wN_lo`` ... (|df/dx_i| times the half-width, per (F, th1, th2)).
+    Computed at :data:`PREC` bits; the precision is restored afterwards."""
+    with _precision(PREC):
+        ivs = [box["F"], box["th1"], box["th2"]]
+        X = [_ball(lo, hi) for lo, hi in ivs]
+        c = [_centre(lo, hi) for lo, hi in ivs]
+        dx = [_ball(lo, hi) - ci for (lo, hi), ci in zip(ivs, c)]
+        r = [(hi - lo) / 2 for lo, hi in ivs]
+        qj = _quantities(*X, jets=True)
+        qc = _quantities(*(arb(v) for v in c), jets=False)
+        out = {"G_line": []}
+        for key, Lv in (("lo", box["L"][0]), ("hi", box["L"][1])):
+            sl, cl = arb(Lv).sin_cos()
+            sl2, cl2 = sl * sl, cl * cl
+            for name, (a, b) in (("N", ("t1", "t2")), ("D", ("t3", "t4"))):
+                jet = qj[a] * cl2 + qj[b] * sl2
+                out[f"{name}_{key}"] = _mean_value(jet, qc[a] * cl2 + qc[b] * sl2, dx)
+                out[f"w{name}_{key}"] = _widths(jet, r)
+            out["G_line"].append(qc["tF"] * cl * qc["m"] - sl * _abs_ball(qc["S12"]))
+            if key == "lo":
+                out["G"] = _convexity(qj, qc, sl, cl, dx)
+            else:
+                out["M"] = qj["tF"].v * cl * qj["m"].v
+        return out
+
+
+def _convexity(qj, qc, sl, cl, dx):
+    """Enclosure of G = tan F cos L m - sin L |S12| at one L (mean-value form where S12 keeps
+    its sign over the box, plain balls where it changes sign)."""
+    S = qj["S12"].v
+    plain = qj["tF"].v * cl * qj["m"].v - sl * _abs_ball(S)
+    if not (S > 0 or S < 0):
+        return plain
+    sign = 1 if S > 0 else -1
+    jet = qj["tF"] * qj["m"] * cl - qj["S12"] * (sign * sl)
+    return _mean_value(jet, qc["tF"] * qc["m"] * cl - qc["S12"] * (sign * sl), dx)
+
+
+# ---------------------------------------------------------------- the subdivision
+
+def _positive(x):
+    """x > 0 certainly, with a relative safety margin (so that a re-evaluation with other
+    rounding also finds x > 0)."""
+    return x > 0 and x.lower() > 1e-12 * (abs(x.mid()) + x.rad())
+
+
+def _lower(x):
+    """A float <= the ball's lower end."""
+    return math.nextafter(float(x.lower()), -math.inf)
+
+
+def _thin(box, margin):
+    """L - F <= margin at every point of the box (exact rational comparison)."""
+    return Fraction(box["L"][1]) - Fraction(box["F"][0]) <= Fraction(margin)
+
+
+def _meets_thin(box, margin):
+    return Fraction(box["L"][0]) - Fraction(box["F"][1]) <= Fraction(margin)
+
+
+def _decide(box, margin):
+    """(verdict, record) for a box, or (None, split coordinate)."""
+    if _thin(box, margin):
+        return "excluded", {"reason": f"thin slit: L - F <= {margin!r} on the box"}
+    e = evaluate_box(box)
+    n_lo, d_lo = (e["N_lo"], e["N_hi"]), (e["D_lo"], e["D_hi"])
+    n_ok = all(_positive(x) for x in n_lo)
+    if n_ok and all(_positive(x) for x in d_lo):
+        return "positive", {"N_lower": min(map(_lower, n_lo)), "D_lower": min(map(_lower, d_lo)),
+                            "reason": "N > 0 and D > 0 (ball bounds)"}
+    if e["G"] <= 0:
+        return "excluded", {"reason": "not a convex void: G <= 0 on the box"}
+    g_lo, g_hi = e["G_line"]
+    if n_ok and _positive(e["M"]) and g_hi < 0 and g_lo > 0:
+        return "boundary", {"N_lower": min(map(_lower, n_lo)),
+                            "reason": "meets G = 0: N > 0 on the box, D > 0 at its convex points "
+                                      "(D = cos^2F (M - sin L |S12|)(M + sin L |S12|), M > 0)"}
+    return None, _split_axis(box, e, n_ok, margin)
+
+
+def _split_axis(box, e, n_ok, margin):
+    """The coordinate to bisect: the one contributing most to the failing enclosure."""
+    q = "D" if n_ok else "N"
+    end = "lo" if e[f"{q}_lo"].lower() < e[f"{q}_hi"].lower() else "hi"
+    w = e[f"w{q}_{end}"]
+    scores = {"F": w[0], "th1": w[1], "th2": w[2], "L": 0.0}
+    if n_ok:   # D (convexity) fails: D and G also vary along L
+        scores["L"] = abs(float((e["D_lo"] - e["D_hi"]).mid()))
+    if _meets_thin(box, margin):   # the box crosses L - F = margin: cut it down along F or L
+        wf, wl = box["F"][1] - box["F"][0], box["L"][1] - box["L"][0]
+        key = "L" if wl >= wf else "F"
+        scores[key] = max(scores[key], max(scores.values()) * 1.01 + 1e-300)
+    return max(scores, key=scores.get)
+
+
+def _bisect(box, axis):
+    lo, hi = box[axis]
+    m = _centre(lo, hi)
+    if not lo < m < hi:
+        return None
+    left, right = dict(box), dict(box)
+    left[axis], right[axis] = (lo, m), (m, hi)
+    return left, right
+
+
+def _volume(box):
+    v = Fraction(1)
+    for n in NAMES:
+        v *= Fraction(box[n][1]) - Fraction(box[n][0])
+    return v
+
+
+def check_domain(box, margin=DEFAULT_MARGIN):
+    """The domain as {name: (lo, hi)} of floats; ValueError unless it lies inside the lemma's
+    hypotheses: 0 < F, L < pi/2, th1 in (0, pi), th2 in (-pi, 0), lo < hi; margin >= 0."""
+    if not isinstance(box, dict) or set(box) != set(NAMES):
+        raise ValueError(f"box must give exactly the intervals {', '.join(NAMES)}, got {box!r}")
+    if isinstance(margin, bool) or not isinstance(margin, (int, float)) or \
+            not math.isfinite(margin) or margin < 0:
+        raise ValueError(f"margin (minimum of L - F) must be a finite number >= 0, got {margin!r}")
+    out = {}
+    for n in NAMES:
+        iv = box[n]
+        if not isinstance(iv, (tuple, list)) or len(iv) != 2:
+            raise ValueError(f"box {n} must be a pair (lo, hi), got {iv!r}")
+        lo, hi = (_float(v, n) for v in iv)
+        if not lo < hi:
+            raise ValueError(f"box {n} needs lo < hi, got {lo!r}, {hi!r}")
+        out[n] = (lo, hi)
+    with _precision(PREC):
+        pi = arb.pi()
+        ok = {"F": arb(out["F"][0]) > 0 and arb(out["F"][1]) < pi / 2,
+              "L": arb(out["L"][0]) > 0 and arb(out["L"][1]) < pi / 2,
+              "th1": arb(out["th1"][0]) > 0 and arb(out["th1"][1]) < pi,
+              "th2": arb(out["th2"][0]) > -pi and arb(out["th2"][1]) < 0}
+    ranges = {"F": "(0, pi/2)", "L": "(0, pi/2)", "th1": "(0, pi)", "th2": "(-pi, 0)"}
+    for n in NAMES:
+        if not ok[n]:
+            raise ValueError(f"box {n} = {list(out[n])} must lie inside {ranges[n]}")
+    return out
+
+
+def _float(v, name):
+    if isinstance(v, bool):
+        raise ValueError(f"box {name}: expected a number, got {v!r}")
+    if isinstance(v, str):
+        v = parse_number(v)
+    try:
+        f = float(v)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"box {name}: expected a real number, got {v!r}") from None
+    if not math.isfinite(f) or (not isinstance(v, float) and Fraction(f) != Fraction(v)
+                                if isinstance(v, (int, Fraction)) else False):
+        raise ValueError(f"box {name}: {v!r} is not a finite binary floating-point number")
+    return f
+
+
+def certify_convexity(box=None, max_depth=60, progress=None, margin=DEFAULT_MARGIN,
+                      max_boxes=2_000_000):
+    """Certificate that N > 0 and D > 0 of eq:supp-sp-ddgp on the convex voids of ``box``.
+
+    ``box``: {"F": (lo, hi), "L": ..., "th1": ..., "th2": ...} (floats, or strings of the safe
+    grammar), default :data:`DEFAULT_DOMAIN`; points with L - F <= ``margin`` are outside the
+    certified domain.  Boxes are bisected (at most ``max_depth`` times along a path, at most
+    ``max_boxes`` boxes) until each is "positive", "excluded" or "boundary" (module docstring);
+    a box that is still undecided at ``max_depth`` is kept with verdict "unresolved" (the
+    checker rejects it).  ``progress(fraction)`` is called now and then with the decided
+    fraction of the volume.  Returns the certificate dict (JSON-ready; floats written with
+    ``repr`` round-trip exactly)."""
+    if isinstance(max_depth, bool) or not isinstance(max_depth, int) or not 0 <= max_depth <= 200:
+        raise ValueError(f"max_depth must be an integer in [0, 200], got {max_depth!r}")
+    if isinstance(max_boxes, bool) or not isinstance(max_boxes, int) or max_boxes < 1:
+        raise ValueError(f"max_boxes must be an integer >= 1, got {max_boxes!r}")
+    if progress is not None and not callable(progress):
+        raise ValueError("progress must be a callable or None")
+    dom = check_domain(DEFAULT_DOMAIN if box is None else box, margin)
+    t0 = time.perf_counter()
+    total = _volume(dom)
+    done = Fraction(0)
+    stack = [(dom, 0)]
+    boxes, stats = [], {"evaluated": 0, "max_depth": 0}
+    last = t0
+    while stack:
+        b, depth = stack.pop()
+        stats["evaluated"] += 1
+        stats["max_depth"] = max(stats["max_depth"], depth)
+        verdict, info = _decide(b, margin)
+        halves = None
+        if verdict is None and depth < max_depth:
+            halves = _bisect(b, info)
+        if halves is not None:
+            if len(boxes) + len(stack) + 2 > max_boxes:
+                raise ValueError(f"more than max_boxes = {max_boxes} boxes needed; "
+                                 "certify a smaller box or raise max_boxes")
+            stack.extend((h, depth + 1) for h in reversed(halves))
+            continue
+        rec = {n: [b[n][0], b[n][1]] for n in NAMES}
+        if verdict is None:
+            rec.update(verdict="unresolved", reason=f"undecided after {depth} bisections")
+        else:
+            rec.update(verdict=verdict, **info)
+        boxes.append(rec)
+        done += _volume(b)
+        now = time.perf_counter()
+        if progress is not None and now - last > 0.25:
+            last = now
+            progress(float(done / total))
+    if progress is not None:
+        progress(1.0)
+    vols = {}
+    for rec in boxes:
+        key = rec["verdict"] + (" (thin slit)" if rec["reason"].startswith("thin") else "")
+        vols[key] = vols.get(key, Fraction(0)) + _volume(rec)
+    stats.update(boxes=len(boxes), seconds=round(time.perf_counter() - t0, 3),
+                 counts={k: sum(1 for r in boxes if r["verdict"] == k)
+                         for k in ("positive", "excluded", "boundary", "unresolved")},
+                 volume_fraction={k: float(v / total) for k, v in sorted(vols.items())},
+                 precision_bits=PREC)
+    return {"certificate": "sqk convexity: N > 0 and D > 0 of eq:supp-sp-ddgp on convex voids",
+            "formula": "N = t1 cos^2 L + t2 sin^2 L, D = t3 cos^2 L + t4 sin^2 L, t^f_i of "
+                       "eq:supp-sp-tfi; convex iff G = tan F cos L (k2 s1 - k1 s2) - sin L "
+                       "|sin(th1 - th2)| > 0",
+            "domain": {n: [dom[n][0], dom[n][1]] for n in NAMES},
+            "margin": float(margin),
+            "boxes": boxes, "edges": EDGES, "stats": stats}
+
+
+# ---------------------------------------------------------------- command line
+
+def parse_box(text):
+    """``"F=LO:HI,L=LO:HI,th1=LO:HI,th2=LO:HI"`` -> {name: (lo, hi)} (numbers in the safe
+    grammar, e.g. ``pi/2-0.05``); ValueError for anything else."""
+    if not isinstance(text, str) or not text.strip():
+        raise ValueError(f"--box: expected F=LO:HI,L=LO:HI,th1=LO:HI,th2=LO:HI, got {text!r}")
+    out = {}
+    for part in text.split(","):
+        name, eq, rng = part.partition("=")
+        name = name.strip()
+        if not eq or name not in NAMES or name in out:
+            raise ValueError(f"--box: bad or repeated item {part.strip()!r}; expected "
+                             "F=LO:HI,L=LO:HI,th1=LO:HI,th2=LO:HI")
+        lo, colon, hi = rng.partition(":")
+        if not colon or ":" in hi:
+            raise ValueError(f"--box: {name} needs LO:HI, got {rng.strip()!r}")
+        try:
+            out[name] = (parse_number(lo), parse_number(hi))
+        except ExpressionError as exc:
+            raise ValueError(f"--box {name}: {exc}") from None
+    missing = [n for n in NAMES if n not in out]
+    if missing:
+        raise ValueError(f"--box: missing {', '.join(missing)}")
+    return check_domain(out)
+
+
+def build_parser(prog="sqk certify"):
+    from numeric.tools.args import Parser, add_quiet, integer, output_path, real
+
+    def box_arg(text):
+        from numeric.tools.args import BadArgument
+        try:
+            return parse_box(text)
+        except ValueError as exc:
+            raise BadArgument(str(exc)) from None
+
+    full = ",".join(f"{n}={_show(FULL_DOMAIN[n][0])}:{_show(FULL_DOMAIN[n][1])}" for n in NAMES)
+    p = Parser(prog, "Ball-arithmetic certificate (python-flint arb) that N > 0 and D > 0 of "
+               "eq:supp-sp-ddgp on the convex voids of a box of (F, L, th1, th2); check it with "
+               "python -m proofs.certificate check FILE.",
+               examples=[f"{prog} convexity --out cert.json",
+                         f"{prog} convexity --tiny --out tiny.json",
+                         f"{prog} convexity --box {full} --out full.json"])
+    p.add_argument("what", choices=["convexity"], help="the lemma to certify")
+    p.add_argument("--box", type=box_arg, default=None,
+                   help="F=LO:HI,L=LO:HI,th1=LO:HI,th2=LO:HI (default: " +
+                   ",".join(f"{n}={_show(DEFAULT_DOMAIN[n][0])}:{_show(DEFAULT_DOMAIN[n][1])}"
+                            for n in NAMES) + ")")
+    p.add_argument("--tiny", action="store_true", help="the small test box (a few seconds)")
+    p.add_argument("--margin", type=real(0, 1, what="the margin"), default=DEFAULT_MARGIN,
+                   help="points with L - F <= margin are outside the domain")
+    p.add_argument("--max-depth", type=integer(0, 200), default=60, help="bisections per path")
+    p.add_argument("--out", type=output_path, required=True, help="certificate file (JSON)")
+    p.add_argument("--check", action="store_true",
+                   help="run the separate checker (proofs.certificate) on the result")
+    add_quiet(p)
+    return p
+
+
+def _show(x):
+    """A bound as text: pi-based where it is one of the domain's pi expressions."""
+    for text in ("pi/2-0.05", "pi-0.05", "-pi+0.05", "pi-0.3", "-pi+0.3"):
+        if parse_number(text) == x:
+            return text
+    return repr(x)
+
+
+def _run(args):
+    from numeric.tools.args import CommandError, progress_bar
+
+    if args.tiny and args.box is not None:
+        raise CommandError("give --box or --tiny, not both")
+    box = TINY_DOMAIN if args.tiny else args.box
+    bar = progress_bar(1.0, "certify", quiet=args.quiet, counts=False)
+
+    def progress(frac):
+        if bar is not None:
+            bar.n = frac
+            bar.refresh()
+
+    try:
+        cert = certify_convexity(box, max_depth=args.max_depth, progress=progress,
+                                 margin=args.margin)
+    finally:
+        if bar is not None:
+            bar.close()
+    with open(args.out, "w") as fh:
+        json.dump(cert, fh, indent=None, separators=(",", ":"))
+        fh.write("\n")
+    st = cert["stats"]
+    print(f"{args.out}: {st['boxes']} boxes ({st['counts']}), {st['seconds']} s, "
+          f"max depth {st['max_depth']}; volume: {st['volume_fraction']}")
+    if st["counts"]["unresolved"]:
+        print(f"not certified: {st['counts']['unresolved']} boxes unresolved", flush=True)
+        return 1
+    if args.check:
+        from proofs.certificate import check
+        ok, msg = check(cert)
+        print(("checked: " if ok else "CHECK FAILED: ") + msg)
+        return 0 if ok else 1
+    return 0
+
+
+def main(argv=None, prog="sqk certify"):
+    """``sqk certify convexity [--box ...] --out FILE``; returns the exit status."""
+    from numeric.tools.args import guard
+
+    args = build_parser(prog).parse_args(argv)
+    return guard(prog, _run, args)
