@@ -74,6 +74,15 @@ _step, _run_one = step_registry(LEMMA, _STATUS)
 
 # ---------------------------------------------------------------- geometry of the ellipse
 
+def fandx_printed(f, l, K, th):
+    """The point X(th) of eq:fandx as printed (sphere of radius 1/sqrt(K))."""
+    rk = sp.sqrt(K)
+    return sp.Matrix([
+        sp.sin(l * rk) * sp.cos(th) / rk,
+        sp.sqrt((sp.sin(l * rk)**2 - sp.sin(f * rk)**2) / sp.cos(f * rk)**2) * sp.sin(th) / rk,
+        sp.sqrt(sp.cos(th)**2 + sp.sin(th)**2 / sp.cos(f * rk)**2) * sp.cos(l * rk) / rk])
+
+
 @_step("convexity.scaling", equation="eq:fandx",
        claim="K only sets the scale: sqrt(K) times the points of eq:fandx are unit vectors given by the same "
              "formulas with F = f sqrt(K), L = l sqrt(K); arc lengths scale by 1/sqrt(K), angles are unchanged.")
@@ -82,10 +91,7 @@ def _scaling():
     th = sp.Symbol("theta", real=True)
     Fs, Ls = sp.Symbol("F", positive=True), sp.Symbol("L", positive=True)
     rk = sp.sqrt(K)
-    printed = sp.Matrix([
-        sp.sin(l * rk) * sp.cos(th) / rk,
-        sp.sqrt((sp.sin(l * rk)**2 - sp.sin(f * rk)**2) / sp.cos(f * rk)**2) * sp.sin(th) / rk,
-        sp.sqrt(sp.cos(th)**2 + sp.sin(th)**2 / sp.cos(f * rk)**2) * sp.cos(l * rk) / rk])
+    printed = fandx_printed(f, l, K, th)
     unit = sp.Matrix([
         sp.sin(Ls) * sp.cos(th),
         sp.sqrt((sp.sin(Ls)**2 - sp.sin(Fs)**2) / sp.cos(Fs)**2) * sp.sin(th),
@@ -456,6 +462,10 @@ def _gi():
     return status("chain rule (SymPy) + sign argument", *lines)
 
 
+#: exponents of prod_{j>i} g_j' and prod_{j<i} g_j' in the chain rule of eq:sp-comp
+COMPOSITION_POWERS = (2, 1)
+
+
 @_step("convexity.composition", equation="eq:sp-comp",
        claim="For g = g1 o g2 o g3 o g4: g'' = sum_i g_i''(.) (prod_{j>i} g_j'(.))^2 prod_{j<i} g_j'(.) > 0.")
 def _composition():
@@ -476,9 +486,9 @@ def _composition():
     for i in range(1, 5):
         term = gpp[i]
         for j in range(i + 1, 5):
-            term *= gp[j]**2
+            term *= gp[j]**COMPOSITION_POWERS[0]
         for j in range(1, i):
-            term *= gp[j]
+            term *= gp[j]**COMPOSITION_POWERS[1]
         formula += term
     lhs = sp.diff(comp, x, 2).doit()
     diff = sp.expand(lhs - formula.doit())
@@ -497,9 +507,9 @@ def _composition():
     for i in range(1, 5):
         term = sp.diff(polys[i - 1], t, 2).subs(t, vals[i])
         for j in range(i + 1, 5):
-            term *= sp.diff(polys[j - 1], t).subs(t, vals[j])**2
+            term *= sp.diff(polys[j - 1], t).subs(t, vals[j])**COMPOSITION_POWERS[0]
         for j in range(1, i):
-            term *= sp.diff(polys[j - 1], t).subs(t, vals[j])
+            term *= sp.diff(polys[j - 1], t).subs(t, vals[j])**COMPOSITION_POWERS[1]
         form += term
     ok2 = sp.expand(sp.diff(e, x, 2) - form) == 0
     lines = [

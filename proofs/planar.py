@@ -185,13 +185,18 @@ def _ddgp():
     return (proved if ok else failed)("series + analytic limit + polynomial reduction", *lines)
 
 
+_TH1, _TH2 = sp.symbols("theta1 theta2", real=True)
+_FOCAL = sp.Symbol("f", positive=True)
+#: a - c = -f (cos th1 + cos th2) in product form (sum-to-product)
+A_MINUS_C = -2 * _FOCAL * sp.cos((_TH1 + _TH2) / 2) * sp.cos((_TH1 - _TH2) / 2)
+
+
 @_step("planar.parallelogram_iff", equation="eq:supp-pl-ddgp",
        claim="The planar void is a parallelogram iff th1 - th2 = pi iff a = c (and then b = d).")
 def _piff():
-    th1, th2 = sp.symbols("theta1 theta2", real=True)
-    f = sp.Symbol("f", positive=True)
+    th1, th2, f = _TH1, _TH2, _FOCAL
     lhs = -f * (sp.cos(th1) + sp.cos(th2))
-    rhs = -2 * f * sp.cos((th1 + th2) / 2) * sp.cos((th1 - th2) / 2)
+    rhs = A_MINUS_C
     ok = sp.simplify(sp.expand_trig(sp.expand(sp.expand_trig(lhs - rhs)))) == 0 or \
         sp.simplify(sp.trigsimp(lhs - rhs)) == 0
     lines = [

@@ -22,7 +22,7 @@ import sympy as sp
 from .algebra import reduce_to_zero
 from .inputs import as_exact
 
-__all__ = ["square_corners", "square_area", "dome_area", "dome_ratio"]
+__all__ = ["square_corners", "square_area", "dome_area", "dome_ratio", "PRINTED"]
 
 
 def _check_side(s):
@@ -73,6 +73,10 @@ c0, s0 = sp.symbols("c_0 s_0", positive=True)          # cos(s/2), sin(s/2)
 cp, sphi = sp.symbols("c_phi s_phi", positive=True)   # cos(phi0), sin(phi0)
 
 
+#: printed results: cos(theta) = -tan^2(s/2), and tan^2(S/4) = sin^4(s/2) sec s (main text)
+PRINTED = {"cos_theta": -s0**2 / c0**2, "tan^2(S/4)": s0**4 / (c0**2 - s0**2)}
+
+
 def _corners_alg():
     X, Y, Z = c0 * cp, c0 * sphi, s0
     return (sp.Matrix([X, -Y, -Z]), sp.Matrix([X, Y, -Z]), sp.Matrix([X, Y, Z]),
@@ -109,18 +113,17 @@ def derive_angle():
     sub = {sphi: s0 / c0, cp: w}
     rel = (c0**2 + s0**2 - 1, c0**2 * w**2 - c0**2 + s0**2)
     gens = (w, s0, c0)
-    cos_s = c0**2 - s0**2
     diag = sp.expand(RB.dot(LU).subs(sub))
     r_diag = reduce_to_zero(diag - (1 - 4 * s0**2), rel, gens)
     # cos(theta) = (RB.LU - cos^2 s)/sin^2 s  with the diagonal 1 - 4 s0^2, cos s = 1 - 2 s0^2
     cos_theta = ((1 - 4 * s0**2) - (1 - 2 * s0**2) ** 2) / (1 - (1 - 2 * s0**2) ** 2)
-    r_theta = reduce_to_zero(cos_theta + s0**2 / c0**2, rel[:1], (s0, c0))
+    r_theta = reduce_to_zero(cos_theta - PRINTED["cos_theta"], rel[:1], (s0, c0))
     # orientation: det(LB, RB, LU) > 0 tells the angle is measured inside the convex square
     det = sp.factor(sp.Matrix.hstack(LB, RB, LU).det().subs(sub))
     # tan(S/4) = -cot(theta) = tan^2(t0)/sqrt(1 - tan^4 t0); compare squares with the printed
     # sin^2(t0) sqrt(sec s): both positive, equal squares => equal
     lhs2 = (s0**4 / c0**4) / (1 - s0**4 / c0**4)
-    rhs2 = s0**4 / cos_s
+    rhs2 = PRINTED["tan^2(S/4)"]
     r_area = reduce_to_zero(lhs2 - rhs2, rel[:1], (s0, c0))
     return {"diag": diag, "r_diag": r_diag, "cos_theta": sp.factor(cos_theta), "r_theta": r_theta,
             "det": det, "r_area": r_area}

@@ -35,11 +35,13 @@ from types import SimpleNamespace
 import sympy as sp
 
 from .inputs import as_expr
+from .void import PRINTED, A as _A, D as _D, alpha as _alpha
 
 __all__ = [
     "S", "T", "RULES", "GENS", "rules_text", "reduce_poly", "reduce_expr", "is_zero",
     "vertices", "triple_products", "reduced_products", "check_vector_identities",
     "check_sss_ssc", "check_unit_and_foci", "simplified_triple_products", "check_id2", "pq_of",
+    "closed_triple_products",
 ]
 
 # --------------------------------------------------------------------------- symbols / rules
@@ -213,15 +215,20 @@ def simplified_triple_products():
     P_alpha = w (Kd - sl S12), P_gamma = w (Kd + sl S12), P_beta = 2 sf w s1, P_delta = -2 sf w s2,
     where S12 = sin(th1 - th2) and w s_j = cf y_j."""
     tp = reduced_products()
+    closed = closed_triple_products()
+    return closed, {k: reduce_expr(tp[k] - v) for k, v in closed.items()}
+
+
+def closed_triple_products():
+    """The closed forms of the P's claimed in :func:`simplified_triple_products`."""
     Sd = S.s1 * S.c2 - S.c1 * S.s2
     Kd = S.sf * S.cl * (S.kap2 * S.s1 - S.kap1 * S.s2) / S.cf**2
-    closed = {
+    return {
         "P_alpha": S.w * (Kd - S.sl * Sd),
         "P_gamma": S.w * (Kd + S.sl * Sd),
         "P_beta": 2 * S.sf * S.w * S.s1,
         "P_delta": -2 * S.sf * S.w * S.s2,
     }
-    return closed, {k: reduce_expr(tp[k] - v) for k, v in closed.items()}
 
 
 @lru_cache(maxsize=None)
@@ -235,7 +242,8 @@ def check_id2():
     # A = (cos A + cos D)/(sin A sin D cos(alpha) + cos A cos D + 1); by eq:ssc and the cosine
     # rule the denominator is X1.X2 + 1, cos a = F2.X1, cos d = F2.X2; likewise for B.
     e = X1.dot(X2)
-    A = (F2.dot(X1) + F2.dot(X2)) / (tp["Q_alpha"] + F2.dot(X1) * F2.dot(X2) + 1)
+    A = PRINTED["eq:supp-sp-dS_alpha"].xreplace({sp.sin(_A) * sp.sin(_D) * sp.cos(_alpha): tp["Q_alpha"],
+                                                 sp.cos(_A): F2.dot(X1), sp.cos(_D): F2.dot(X2)})
     B = (F1.dot(X1) + F1.dot(X2)) / (tp["Q_gamma"] + F1.dot(X2) * F1.dot(X1) + 1)
     den = B * tp["P_alpha"] + A * tp["P_gamma"]
     return {

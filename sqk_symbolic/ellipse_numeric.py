@@ -26,7 +26,7 @@ _ret = numeric_result
 
 def _plane(K):
     """K == 0 for a K that passes the input rule (checked before any comparison)."""
-    return as_exact(K, "K", "[0, inf)", symbolic=False) == 0
+    return bool(as_exact(K, "K", "[0, inf)", symbolic=False).is_zero)
 
 
 def _ellipse_inputs(ctx, f, l, th1, th2, K):

@@ -19,7 +19,7 @@ from .void import ddg_bracket, ddg_bracket_cleared
 
 __all__ = [
     "tf_printed", "tf_trig", "bracket", "tf_parts", "tf_form", "check_ddgp", "check_denominator",
-    "check_t2_rewrite", "check_endpoint", "check_interpolation",
+    "check_t2_rewrite", "check_endpoint", "check_interpolation", "U", "LAMBDA",
 ]
 
 
@@ -128,13 +128,18 @@ def check_endpoint():
     return rhs, reduce_expr(t1 * S.cf**2 + t2 * S.sf**2 - rhs)
 
 
+#: u = sin^2 L and the weight lam(u) of N(u) = (1 - lam) N(sf^2) + lam N(1) (check_interpolation)
+U = sp.Symbol("u", real=True)
+LAMBDA = (U - S.sf**2) / (1 - S.sf**2)
+
+
 @lru_cache(maxsize=None)
 def check_interpolation():
     """N(u) - [(1 - lam) N(sf^2) + lam N(1)], lam = (u - sf^2)/(1 - sf^2), u = sl^2 (cl^2 = 1 - u)."""
     t1, t2, _, _ = tf_printed()
-    u = sp.Symbol("u", real=True)
+    u = U
     Nu = t1 * (1 - u) + t2 * u
-    lam = (u - S.sf**2) / (1 - S.sf**2)
+    lam = LAMBDA
     N0 = t1 * (1 - S.sf**2) + t2 * S.sf**2
     N1 = t2
     diff = sp.together(Nu - ((1 - lam) * N0 + lam * N1))

@@ -80,7 +80,7 @@ def _exact_value(v):
 def _check_closure(a, b, c, d):
     """a + b = c + d: exactly for exact input; within SNAP_ULPS ulps of a + b for floats."""
     gap = a + b - c - d       # no simplify: a numeric gap is decided by evaluation below
-    if not gap.is_number or gap == 0:
+    if not gap.is_number or gap.is_zero:
         return
     inexact = is_inexact(a, b, c, d)
     scale = abs(sp.N(a + b, 20))
@@ -107,7 +107,7 @@ class _Params:
         s = _exact_sign(K, "K")          # exact for Rational/Float: K = 10**-50 is a sphere
         if s is not None and s < 0:
             raise ValueError(f"K must be >= 0 (sphere K > 0, plane K = 0), got K = {_show(K)}")
-        self.planar = K.is_number and K == 0
+        self.planar = bool(K.is_number and K.is_zero)
         if s == 0 and not self.planar:
             raise ValueError(f"K = {K} is too close to 0 to decide between plane and sphere; "
                              "pass K = 0 exactly for the plane")

@@ -76,7 +76,7 @@ def compact_state():
     num = (cC - cB * ce1) * (cD - cA * ce1)
     den = sA * sB * (1 - ce1**2)
     Dsub = _alg(sp.expand_trig(sp.cos(A + B - C))), _alg(sp.expand_trig(sp.sin(A + B - C)))
-    expr = (num + den).xreplace({cD: Dsub[0], sD: Dsub[1]})
+    expr = (num - PRINTED["eq:cb"] * den).xreplace({cD: Dsub[0], sD: Dsub[1]})
     red = reduce_to_zero(expr, _LEN_RELS[:3], (sA, sB, sC, cA, cB, cC))
     # kite a = d, b = c: the 0/0 at x = 1 cancels
     q = sp.Symbol("q", positive=True)               # q = sqrt((1 + x)(ce - cos 2B))
@@ -103,7 +103,7 @@ def compact_state():
         "  gbar = (c_A c_B s_A (1 - x) - q)/(s_B (1 + ce)): " + kite.describe("c_A^2 + s_A^2 - 1") + ";",
         f"  at x = 1: q = {sp.sstr(q1)}, gbar(1) = {sp.sstr(at1)}.",
     )
-    ok = red.is_zero and kite.is_zero and g2fac.is_zero and at1 == -1
+    ok = red.is_zero and kite.is_zero and g2fac.is_zero and at1 == PRINTED["eq:cb"]
     return Derivation(_ok(ok), "polynomial reduction modulo the constraint", lines)
 
 
@@ -150,7 +150,7 @@ def gi():
     G = sp.Function("gbar")
     b_next = sp.Symbol("beta_next")
     # eq:supp-cosalphai: alpha_i = pi - beta_{i+1} at the shared hinge (panel angles sum to pi)
-    cos_alpha_i = sp.cos(sp.pi - b_next)
+    cos_alpha_i = sp.cos(PRINTED["eq:supp-cosalphai"])
     step1 = sp.simplify(cos_alpha_i + sp.cos(b_next))
     # eq:cb for slit i, cos(beta_i) = gbar(cos(alpha_i)), as a function of y = cos(beta_{i+1})
     composed = G(cos_alpha_i).subs(sp.cos(b_next), y)
@@ -235,7 +235,7 @@ def ddgi():
     y, t = sp.Symbol("y"), sp.Symbol("t")
     G = sp.Function("gbar")
     d2 = sp.diff(G(-y), y, 2)
-    diff = sp.simplify(d2 - sp.Subs(sp.Derivative(G(t), (t, 2)), t, -y))
+    diff = sp.simplify(d2 - PRINTED["eq:supp-sp-ddgi"] * sp.Subs(sp.Derivative(G(t), (t, 2)), t, -y))
     lines = (
         "g_i(y) = gbar(-y) => g_i''(y) = (-1)^2 gbar''(-y) = gbar''(-y)   (chain rule twice).",
         f"d^2/dy^2 gbar(-y) - gbar''(-y) = {diff}  (SymPy, gbar an undefined function)",

@@ -178,8 +178,15 @@ def _basic_args(args, names):
     never SymPy's own conversion, which would evaluate text."""
     if len(args) != len(names):
         raise ValueError(f"expected {len(names)} arguments ({', '.join(names)}), got {len(args)}")
-    return [v if isinstance(v, sp.Basic) else as_exact(v, n, "numbers (see gbar)")
-            for v, n in zip(args, names)]
+    out = []
+    for v, n in zip(args, names):
+        if not isinstance(v, sp.Basic):
+            v = as_exact(v, n, "numbers (see gbar)")
+        elif not isinstance(v, sp.Expr) or v.has(sp.nan, sp.zoo, sp.oo, sp.I):
+            # (a cheap test, also for large expressions; booleans such as sympy.true are no numbers)
+            raise ValueError(f"{n} must be a finite real number (see gbar), got {v}")
+        out.append(v)
+    return out
 
 
 class GbarValue(sp.Function):

@@ -37,6 +37,10 @@ __all__ = [
     "mobius_map",
     "mobius_loop",
     "mobius_matrix",
+    "SIDES",
+    "gei_printed",
+    "cosbeta_printed",
+    "half_turn",
 ]
 
 x = sp.Symbol("x", real=True)
@@ -175,6 +179,25 @@ sig = sp.Symbol("sigma", positive=True)            # sin(alpha) = sqrt(1 - x^2)
 TRIG = (cA**2 + sA**2 - 1, cB**2 + sB**2 - 1)
 
 
+#: the hypothesis c = a, d = b: (cos, sin) of the scaled sides C and D
+SIDES = {"C": (cA, sA), "D": (cB, sB)}
+
+
+def gei_printed(xv, c_A, s_A, c_B, s_B):
+    """eq:gei as printed: [x (1 + c_A c_B) - s_A s_B] / [(1 + c_A c_B) - x s_A s_B]."""
+    return (xv * (1 + c_A * c_B) - s_A * s_B) / ((1 + c_A * c_B) - xv * s_A * s_B)
+
+
+def cosbeta_printed(sin_KS, cos_KS, s_alpha, c_alpha):
+    """eq:supp-sp-cosBeta_i as printed: -sin(K S_alpha) sin(alpha) - cos(K S_alpha) cos(alpha)."""
+    return -sin_KS * s_alpha - cos_KS * c_alpha
+
+
+def half_turn(P, msum, m2):
+    """The half-turn image 2 (P.m) m - P of P about m = msum/|msum| (m2 = |msum|^2)."""
+    return (2 * P.dot(msum) / m2) * msum - P
+
+
 def _half(t):
     """(cos, sin) of an angle in terms of the tangent of its half."""
     return (1 - t**2) / (1 + t**2), 2 * t / (1 + t**2)
@@ -183,12 +206,13 @@ def _half(t):
 @functools.lru_cache(maxsize=None)
 def derive_symmetric_angles():
     """Cosine rules with c = a, d = b: differences of the two sides."""
+    (cC, sC), (cD, sD) = SIDES["C"], SIDES["D"]
     # eq:supp-sp-cos-1 (diagonal X1X2) with C = A, D = B
-    lhs1 = cA * cB + sA * sB * ca
-    rhs1 = cB * cA + sB * sA * cg
+    lhs1 = cA * cD + sA * sD * ca
+    rhs1 = cB * cC + sB * sC * cg
     # eq:supp-sp-cos-2 (diagonal F1F2)
     lhs2 = cA * cB + sA * sB * cbt
-    rhs2 = cA * cB + sA * sB * cdl
+    rhs2 = cC * cD + sC * sD * cdl
     d1 = sp.factor(lhs1 - rhs1)
     d2 = sp.factor(lhs2 - rhs2)
     return d1, d2
@@ -209,7 +233,7 @@ def derive_half_turn():
     msum = X1 + X2
     m2 = sp.expand(msum.dot(msum))                      # = 2 + 2 X1.X2
     F2m2 = sp.expand(F2.dot(msum) ** 2)                 # (F2.msum)^2
-    F1 = (2 * F2.dot(msum) / m2) * msum - F2            # half-turn image of F2
+    F1 = half_turn(F2, msum, m2)                        # half-turn image of F2
     F2F1 = sp.together(F2.dot(F1))
     X1F1 = sp.together(X1.dot(F1))
     X2F1 = sp.together(X2.dot(F1))
@@ -221,7 +245,7 @@ def derive_half_turn():
     # cos(beta) at X1 from the triangle F2 X1 F1 (eq:supp-sp-cos-2 solved for cos beta)
     cos_beta = (F2F1 - cA * cB) / (sA * sB)
     xx = -ca  # x = cos(beta_{i+1}) = -cos(alpha_i)
-    gei = (xx * (1 + cA * cB) - sA * sB) / ((1 + cA * cB) - xx * sA * sB)
+    gei = gei_printed(xx, cA, sA, cB, sB)
     red = reduce_to_zero(cos_beta - gei, rel, gens)
     # F1 on the far side of the plane O X1 X2 (convex void): n.F1 = -n.F2
     n = X1.cross(X2)
@@ -247,10 +271,10 @@ def derive_cosbeta_from_area():
     tau = lam * sig / (1 + lam * (-x))                 # tan(K S_alpha / 2), alpha: cos = -x
     cosKS = (1 - tau**2) / (1 + tau**2)                # eq:supp-sp-cosSAlpha
     sinKS = 2 * tau / (1 + tau**2)                     # eq:supp-sp-sinSAlpha
-    cos_beta = -sinKS * sig - cosKS * (-x)             # eq:supp-sp-cosBeta_i as printed
+    cos_beta = cosbeta_printed(sinKS, cosKS, sig, -x)  # eq:supp-sp-cosBeta_i as printed
     cAh, sAh = _half(tA)
     cBh, sBh = _half(tB)
-    gei = (x * (1 + cAh * cBh) - sAh * sBh) / ((1 + cAh * cBh) - x * sAh * sBh)
+    gei = gei_printed(x, cAh, sAh, cBh, sBh)
     rel = (sig**2 - (1 - x**2),)
     red1 = reduce_to_zero(cos_beta - gei, rel, (sig, x, tA, tB))
     # eq:sp-gei-para: P = cos^2((A+B)/2), Q = cos^2((A-B)/2) in half-angle tangents:

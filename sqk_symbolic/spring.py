@@ -27,7 +27,7 @@ from .algebra import reduce_to_zero
 from .inputs import as_exact, as_expr, check_term
 
 __all__ = ["derive_c1hat", "derive_betaL", "derive_series", "c1hat_closed_form",
-           "series_symbols", "c1_hat", "spring_energy"]
+           "series_symbols", "c1_hat", "spring_energy", "PRINTED", "SERIES_PRINTED"]
 
 # algebraic variables: c_X = cos(X sqrt K), s_X = sin(X sqrt K) for X = a, b, d (slit 1);
 # alpha_hat (ah) and beta_1 (be) as angles
@@ -35,6 +35,16 @@ ca_, sa_, cb_, sb_, cd_, sd_ = sp.symbols("c_a s_a c_b s_b c_d s_d", real=True)
 cah, sah, cbe, sbe = sp.symbols("c_ah s_ah c_be s_be", real=True)
 TRIG = (ca_**2 + sa_**2 - 1, cb_**2 + sb_**2 - 1, cd_**2 + sd_**2 - 1,
         cah**2 + sah**2 - 1, cbe**2 + sbe**2 - 1)
+
+
+_cq = sp.Symbol("cos_q", real=True)
+#: printed relations of slit 1: the numerator of eq:cosbeta1L (times s_a sin q, in cos_q) and
+#: the sine rule sin(beta_1^L) s_a sin q = s_ah s_d s_a
+PRINTED = {"eq:cosbeta1L": cd_ - ca_ * _cq, "sine-rule": sah * sd_ * sa_}
+#: printed leading coefficients: eq:hatc1b1 and eq:gcosbeta1 (-1/2 sum a_i b_i K sin^2 beta_1),
+#: eq:es (1/8 [sum a_i b_i]^2 K^2 sin^4 beta_1), supl58 (1/2 [g^e - cos beta_1]^2)
+SERIES_PRINTED = {"eq:hatc1b1": -sp.Rational(1, 2), "eq:gcosbeta1": -sp.Rational(1, 2),
+                  "eq:es": sp.Rational(1, 8), "supl58": sp.Rational(1, 2)}
 
 
 def c1hat_closed_form(c_a, s_a, c_b, s_b, c_d, s_d, c_ah, s_ah, c_be, s_be):
@@ -122,8 +132,8 @@ def derive_betaL():
     num_cos = sp.expand(F2.dot(X2) - X1.dot(F2) * X1.dot(X2))
     det = sp.expand(X1.dot(F2.cross(X2)))              # |X1xF2||X1xX2| sin(beta^L) = |det|
     # |X1 x F2| = s_a, |X1 x X2| = sin q; the printed forms multiplied by s_a sin q:
-    printed_cos_num = cd_ - ca_ * cq                   # eq:cosbeta1L numerator
-    printed_sin_num = sah * sd_ * sa_                  # sin(beta^L) s_a sin q = s_ah s_d s_a
+    printed_cos_num = PRINTED["eq:cosbeta1L"].subs(_cq, cq)   # eq:cosbeta1L numerator
+    printed_sin_num = PRINTED["sine-rule"]             # sin(beta^L) s_a sin q = s_ah s_d s_a
     rel = TRIG[:1] + TRIG[2:4]
     gens = (sa_, sd_, sah, ca_, cd_, cah)
     r_cos = reduce_to_zero(num_cos - printed_cos_num, rel, gens)
@@ -315,20 +325,20 @@ def derive_series():
     odd_zero = all(sp.simplify(coeff[k]) == 0 for k in range(1, ORDER + 1, 2))
     # printed coefficient of eq:hatc1b1: chat/b1 = c1/b1 - (1/2) sum a_i b_i K sin^2(beta_1)
     Sab = sum(A[i] * B[i] for i in range(4))
-    printed_c2 = -sp.Rational(1, 2) * Sab * b * s**2
+    printed_c2 = SERIES_PRINTED["eq:hatc1b1"] * Sab * b * s**2
     c2_diff = sp.simplify(sp.together(c2v - printed_c2)) if c2v is not None else None
     # g^e(x): tan(beta'/2) = tau / R_all
     Rall2 = (u_all * 2).compose_entire(exp_c)
     ge = (Rall2 - tau**2) * (Rall2 + tau**2).inv()
     ge_coeff = [sp.factor(sp.cancel(ge.coeff(k))) for k in range(ORDER + 1)]
     ge_c0_diff = sp.simplify(ge_coeff[0] - x)
-    ge_c2_diff = sp.simplify(ge_coeff[2] - (-sp.Rational(1, 2) * Sab * s**2))
+    ge_c2_diff = sp.simplify(ge_coeff[2] - SERIES_PRINTED["eq:gcosbeta1"] * Sab * s**2)
     # E_S/(k_S b^2) = (1/2)(chat - c1)^2/b^2 = (1/2) c2^2 t^4 / b^2 + O(t^6)
     E4 = sp.factor(sp.simplify(c2v**2 / (2 * b**2)))
-    printed_E4 = sp.Rational(1, 8) * Sab**2 * s**4
+    printed_E4 = SERIES_PRINTED["eq:es"] * Sab**2 * s**4
     E4_diff = sp.simplify(E4 - printed_E4)
     # supl58: (1/2)(g^e - x)^2 = (1/2)(ge2 t^2 + ge4 t^4)^2
-    G4 = sp.factor(sp.simplify(ge_coeff[2] ** 2 / 2))
+    G4 = sp.factor(sp.simplify(SERIES_PRINTED["supl58"] * ge_coeff[2] ** 2))
     supl_diff4 = sp.simplify(E4 - G4)
     return {"x": x, "s": s, "Phi_coeff": coeff, "odd_zero": odd_zero,
             "c0": c0v, "c2": c2v, "printed_c2": printed_c2, "c2_diff": c2_diff,

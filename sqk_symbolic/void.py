@@ -7,7 +7,8 @@ algebraic forms ``c_A = cos A``, ``s_A = sin A`` (relation ``c_A**2 + s_A**2 - 1
 lengths a, b, c, d (K = 0).  :data:`SYMBOLS` maps names to these symbols.
 
 :data:`PRINTED` transcribes the paper's printed formulas (eq:supp-sp-cos-1 ... eq:kgbar and
-the bracket of eq:supp-sp-ddg); the derivations of :mod:`sqk_symbolic.slit` are compared
+the bracket of eq:supp-sp-ddg, eq:supp-sp-id, eq:supp-sp-dBeta-dAlpha-0, the value -1 of eq:cb,
+eq:supp-cosalphai and the sign of eq:supp-sp-ddgi); the derivations of :mod:`sqk_symbolic.slit` are compared
 with it.  :class:`Derivation` is what each derivation returns.  :func:`ddg_bracket` is the
 bracket of eq:supp-sp-ddg in the sss / ssc quantities (eq:sss, eq:ssc), shared by the
 spherical, ellipse and planar forms.  Re-exported by :mod:`sqk_symbolic.slit`.
@@ -94,6 +95,14 @@ def _printed():
                                    - sinB * sinC * sp.sin(gamma) * sp.cot(alpha)
                                    - sinA * sinB * sp.sin(beta) * sp.cot(delta)
                                    - sinC * sinD * sp.sin(delta) * sp.cot(beta))
+    KSa, KSg = sp.symbols("KS_alpha KS_gamma")  # K S_alpha, K S_gamma (triangle areas)
+    P["eq:supp-sp-id"] = (alpha + beta + gamma + delta, 2 * sp.pi + KSa + KSg)
+    Ab, Bb, db = sp.symbols("A_ B_ beta_prime")  # A(alpha, K), B(gamma, K), d beta/d alpha
+    P["eq:supp-sp-dBeta-dAlpha-0"] = (db + P["eq:supp-sp-dBeta-dDelta"] * db + Ab
+                                      + Bb * P["eq:supp-sp-dAlpha-dGamma"])
+    P["eq:cb"] = sp.Integer(-1)                   # gbar(1) = cos(pi) at the compact state
+    P["eq:supp-cosalphai"] = sp.pi - sp.Symbol("beta_next")   # alpha_i = pi - beta_{i+1}
+    P["eq:supp-sp-ddgi"] = sp.Integer(1)          # g_i''(y) = (+1) gbar''(-y)
     return P
 
 

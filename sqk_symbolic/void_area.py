@@ -114,8 +114,7 @@ def anglesum():
     b1, b2, d1, d2, KSa, KSg = sp.symbols("beta1 beta2 delta1 delta2 KS_alpha KS_gamma")
     girard = {KSa: alpha + b1 + d1 - sp.pi, KSg: gamma + b2 + d2 - sp.pi}
     split = {beta: b1 + b2, delta: d1 + d2}
-    lhs = (alpha + beta + gamma + delta).subs(split)
-    rhs = (2 * sp.pi + KSa + KSg).subs(girard)
+    lhs, rhs = (side.subs(where) for side, where in zip(PRINTED["eq:supp-sp-id"], (split, girard)))
     diff = sp.expand(lhs - rhs)
     lines = (
         "Assumed: (1) Girard's theorem for the geodesic triangles F2X1X2 and X1F1X2:",
@@ -138,7 +137,7 @@ def dbeta0():
     d_p = PRINTED["eq:supp-sp-dBeta-dDelta"] * db        # d delta/d alpha = (d delta/d beta) beta'
     # d(K S_alpha) = (1 - A) d alpha, d(K S_gamma) = (1 - B) d gamma  (definitions of A, B)
     did = (1 + db + g_p + d_p) - ((1 - Ab) + (1 - Bb) * g_p)
-    printed = db + PRINTED["eq:supp-sp-dBeta-dDelta"] * db + Ab + Bb * g_p
+    printed = PRINTED["eq:supp-sp-dBeta-dAlpha-0"]
     diff = sp.expand(did - printed)
     lines = (
         "eq:supp-sp-d-id divided by d alpha, with d(K S_alpha)/d alpha = 1 - A, "
@@ -193,7 +192,7 @@ def id2():
     """eq:supp-sp-id-2 in the algebraic forms of the diagonal construction (any convex void)."""
     f = closed_forms()
     ce = f["ce"]
-    Aexpr = (cA + cD) / (1 + ce)          # eq:supp-sp-dS_alpha: denominator = 1 + cos(e)
+    Aexpr = _alg(PRINTED["eq:supp-sp-dS_alpha"]).xreplace({ca: x})   # denominator = 1 + ce
     Bexpr = (cB + cC) / (1 + ce)          # eq:supp-sp-dS_gamma, since s_B s_C cos(gamma) + c_B c_C = ce
     num = sC * sD * f["sin_delta"] + sA * sB * f["sin_beta"]
     den = Bexpr * sA * sD * r + Aexpr * sB * sC * f["sin_gamma"]

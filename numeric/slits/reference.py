@@ -26,9 +26,18 @@ from __future__ import annotations
 
 import mpmath
 
+from numeric.input.numbers import real_input_mp
 from numeric.input.precision import result, to_ctx, working
 
 __all__ = ["slit_points", "reference_angles", "reference_gbar"]
+
+
+_NAMES = ("side a", "side b", "side c", "side d", "curvature K", "alpha")
+
+
+def _args(ctx, values):
+    """The arguments in ``ctx`` by the one input rule (text only through the safe grammar)."""
+    return [real_input_mp(ctx, v, n, "the real numbers") for v, n in zip(values, _NAMES)]
 
 
 def _digits(dps):
@@ -117,7 +126,7 @@ def slit_points(a, b, c, d, K, alpha, dps=None):
     """
     dps = _digits(dps)
     with working(dps) as ctx:
-        vals = [to_ctx(ctx, v) for v in (a, b, c, d, K, alpha)]
+        vals = _args(ctx, (a, b, c, d, K, alpha))
         ctx.prec += int(3.33 * _extra_digits(ctx, vals[4], vals[:4]))
         pts = _points(ctx, *vals)
         if vals[4] == 0:
@@ -132,7 +141,7 @@ def reference_angles(a, b, c, d, K, alpha, dps=None):
     """(alpha, beta, gamma, delta) measured on the constructed void, at ``dps`` digits."""
     dps = _digits(dps)
     with working(dps) as ctx:
-        vals = [to_ctx(ctx, v) for v in (a, b, c, d, K, alpha)]
+        vals = _args(ctx, (a, b, c, d, K, alpha))
         ctx.prec += int(3.33 * _extra_digits(ctx, vals[4], vals[:4]))
         F2, X1, F1, X2 = _points(ctx, *vals)
         ang = _angle_plane if vals[4] == 0 else _angle
@@ -144,7 +153,7 @@ def reference_gbar(a, b, c, d, K, x, dps=None):
     """cos(beta) as a function of x = cos(alpha), measured on the constructed void."""
     dps = _digits(dps)
     with working(dps) as ctx:
-        xv = to_ctx(ctx, x)
+        xv = real_input_mp(ctx, x, "x = cos(alpha)", "[-1, 1]")
         if not -1 <= xv <= 1:
             raise ValueError(f"x = cos(alpha) must lie in [-1, 1], got {x}")
         alpha = ctx.acos(xv)

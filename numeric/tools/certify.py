@@ -55,6 +55,8 @@ NAMES = ("F", "L", "th1", "th2")
 PREC = 64
 #: points with L - F <= DEFAULT_MARGIN (thin slits, the edge L -> F) are outside the domain
 DEFAULT_MARGIN = 0.01
+#: a box that meets G = 0 becomes "boundary" once the radius of its G enclosure is <= this
+BOUNDARY_TOL = 0.02
 #: the lemma's domain away from its degenerate edges
 FULL_DOMAIN = {"F": (0.05, 0.5), "L": (0.06, math.pi / 2 - 0.05),
                "th1": (0.05, math.pi - 0.05), "th2": (-math.pi + 0.05, -0.05)}
@@ -232,7 +234,9 @@ def evaluate_box(box):
             sl2, cl2 = sl * sl, cl * cl
             for name, (a, b) in (("N", ("t1", "t2")), ("D", ("t3", "t4"))):
                 jet = qj[a] * cl2 + qj[b] * sl2
-                out[f"{name}_{key}"] = _mean_value(jet, qc[a] * cl2 + qc[b] * sl2, dx)
+                centre = qc[a] * cl2 + qc[b] * sl2
+                out[f"{name}_{key}"] = _mean_value(jet, centre, dx)
+                out[f"{name}c_{key}"] = float(centre.mid())
                 out[f"w{name}_{key}"] = _widths(jet, r)
             out["G_line"].append(qc["tF"] * cl * qc["m"] - sl * _abs_ball(qc["S12"]))
             if key == "lo":
@@ -276,7 +280,7 @@ def _meets_thin(box, margin):
     return Fraction(box["L"][0]) - Fraction(box["F"][1]) <= Fraction(margin)
 
 
-def _decide(box, margin):
+def _decide(box, margin, boundary_tol):
     """(verdict, record) for a box, or (None, split coordinate)."""
     if _thin(box, margin):
         return "excluded", {"reason": f"thin slit: L - F <= {margin!r} on the box"}
@@ -288,8 +292,7 @@ def _decide(box, margin):
                             "reason": "N > 0 and D > 0 (ball bounds)"}
     if e["G"] <= 0:
         return "excluded", {"reason": "not a convex void: G <= 0 on the box"}
-    g_lo, g_hi = e["G_line"]
-    if n_ok and _positive(e["M"]) and g_hi < 0 and g_lo > 0:
+    if n_ok and _positive(e["M"]) and not e["G"] > 0 and float(e["G"].rad()) <= boundary_tol:
         return "boundary", {"N_lower": min(map(_lower, n_lo)),
                             "reason": "meets G = 0: N > 0 on the box, D > 0 at its convex points "
                                       "(D = cos^2F (M - sin L |S12|)(M + sin L |S12|), M > 0)"}
@@ -303,7 +306,7 @@ def _split_axis(box, e, n_ok, margin):
     w = e[f"w{q}_{end}"]
     scores = {"F": w[0], "th1": w[1], "th2": w[2], "L": 0.0}
     if n_ok:   # D (convexity) fails: D and G also vary along L
-        scores["L"] = abs(float((e["D_lo"] - e["D_hi"]).mid()))
+        scores["L"] = abs(e["Dc_lo"] - e["Dc_hi"]) / 2
     if _meets_thin(box, margin):   # the box crosses L - F = margin: cut it down along F or L
         wf, wl = box["F"][1] - box["F"][0], box["L"][1] - box["L"][0]
         key = "L" if wl >= wf else "F"
@@ -374,7 +377,7 @@ def _float(v, name):
 
 
 def certify_convexity(box=None, max_depth=60, progress=None, margin=DEFAULT_MARGIN,
-                      max_boxes=2_000_000):
+                      max_boxes=2_000_000, boundary_tol=BOUNDARY_TOL):
     """Certificate that N > 0 and D > 0 of eq:supp-sp-ddgp on the convex voids of ``box``.
 
     ``box``: {"F": (lo, hi), "L": ..., "th1": ..., "th2": ...} (floats, or strings of the safe
@@ -402,7 +405,7 @@ def certify_convexity(box=None, max_depth=60, progress=None, margin=DEFAULT_MARG
         b, depth = stack.pop()
         stats["evaluated"] += 1
         stats["max_depth"] = max(stats["max_depth"], depth)
-        verdict, info = _decide(b, margin)
+        verdict, info = _decide(b, margin, boundary_tol)
         halves = None
         if verdict is None and depth < max_depth:
             halves = _bisect(b, info)

@@ -61,10 +61,19 @@ def test_final_steps_proved_and_chain_honest():
     status = {s["id"]: s["status"] for s in steps}
     for final in FINAL:
         assert status.get(final) == "proved", (final, status.get(final))
-    # every step printed before the last required conclusion is proved or a proved erratum
-    last = max(ids.index(f) for f in FINAL)
-    weak = [(i, status[i]) for i in ids[:last] if status[i] not in ("proved", "erratum")]
+    # every step a conclusion rests on (its cites, transitively) is proved or a proved erratum
+    cites = {s["id"]: s["cites"] for s in steps}
+    below, stack = set(), list(FINAL)
+    while stack:
+        for c in cites[stack.pop()]:
+            if c not in below:
+                below.add(c)
+                stack.append(c)
+    assert {"slit.cos1", "slit.cos2"} <= below
+    weak = [(i, status[i]) for i in sorted(below) if status[i] not in ("proved", "erratum")]
     assert not weak, weak
+    # steps that are only argued are named, and no conclusion rests on them
+    assert all(s["own_status"] != "argued" or s["id"] not in below for s in steps)
     assert "failed" not in status.values()
     # checked steps must say how much evidence they rest on
     for s in steps:
