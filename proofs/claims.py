@@ -26,21 +26,25 @@ from typing import NamedTuple
 __all__ = ["CLAIMS", "ClaimLatex", "claims", "claim_errors", "claim_latex", "claim_latex_parts", "escape_latex",
            "transliterate", "UNICODE_LATEX"]
 
-#: non-ASCII characters that may occur in claims and derivation lines: (LaTeX, ASCII)
+#: non-ASCII characters that may occur in claims and derivation lines: (LaTeX, ASCII).  The LaTeX
+#: avoids the characters verbatim environments make active (' ` - < > , ~), so the same
+#: declaration works in text, in math and inside Verbatim.
 UNICODE_LATEX = {
     "\u0101": (r"\={a}", "abar"), "\u1e21": (r"\={g}", "gbar"), "\u0113": (r"\={e}", "ebar"),
     "\u012b": (r"\={\i}", "ibar"), "\u014d": (r"\={o}", "obar"), "\u016b": (r"\={u}", "ubar"),
     "\u00e4": (r"\"{a}", "ae"), "\u00f6": (r"\"{o}", "oe"), "\u00fc": (r"\"{u}", "ue"),
     "\u00e9": (r"\'{e}", "e"), "\u00e8": (r"\`{e}", "e"),
-    "\u2032": (r"\ensuremath{'}", "'"), "\u2033": (r"\ensuremath{''}", "''"),
-    "\u2034": (r"\ensuremath{'''}", "'''"),
+    "\u2032": (r"\ensuremath{^{\prime}}", "'"), "\u2033": (r"\ensuremath{^{\prime\prime}}", "''"),
+    "\u2034": (r"\ensuremath{^{\prime\prime\prime}}", "'''"),
     "\u2265": (r"\ensuremath{\geq}", ">="), "\u2264": (r"\ensuremath{\leq}", "<="),
     "\u2260": (r"\ensuremath{\neq}", "!="), "\u2248": (r"\ensuremath{\approx}", "~"),
     "\u2261": (r"\ensuremath{\equiv}", "=="), "\u00b1": (r"\ensuremath{\pm}", "+-"),
     "\u2213": (r"\ensuremath{\mp}", "-+"), "\u00d7": (r"\ensuremath{\times}", "x"),
     "\u00b7": (r"\ensuremath{\cdot}", "."), "\u2218": (r"\ensuremath{\circ}", "o"),
-    "\u2212": (r"\ensuremath{-}", "-"), "\u2013": ("--", "-"), "\u2014": ("---", "--"),
-    "\u2018": ("`", "'"), "\u2019": ("'", "'"), "\u201c": ("``", '"'), "\u201d": ("''", '"'),
+    "\u2212": (r"\ensuremath{-}", "-"), "\u2013": (r"\textendash{}", "-"),
+    "\u2014": (r"\textemdash{}", "--"),
+    "\u2018": (r"\textquoteleft{}", "'"), "\u2019": (r"\textquoteright{}", "'"),
+    "\u201c": (r"\textquotedblleft{}", '"'), "\u201d": (r"\textquotedblright{}", '"'),
     "\u2026": (r"\ldots{}", "..."), "\u2192": (r"\ensuremath{\rightarrow}", "->"),
     "\u2190": (r"\ensuremath{\leftarrow}", "<-"), "\u21d2": (r"\ensuremath{\Rightarrow}", "=>"),
     "\u21d4": (r"\ensuremath{\Leftrightarrow}", "<=>"), "\u2208": (r"\ensuremath{\in}", "in"),
@@ -48,7 +52,7 @@ UNICODE_LATEX = {
     "\u2211": (r"\ensuremath{\sum}", "sum"), "\u220f": (r"\ensuremath{\prod}", "prod"),
     "\u2202": (r"\ensuremath{\partial}", "d"), "\u00b0": (r"\ensuremath{^\circ}", "deg"),
     "\u00b2": (r"\ensuremath{^2}", "^2"), "\u00b3": (r"\ensuremath{^3}", "^3"),
-    "\u00bd": (r"\ensuremath{\tfrac12}", "1/2"), "\u00a0": ("~", " "),
+    "\u00bd": (r"\ensuremath{\tfrac12}", "1/2"), "\u00a0": (r"\nobreakspace{}", " "),
     "\u03b1": (r"\ensuremath{\alpha}", "alpha"), "\u03b2": (r"\ensuremath{\beta}", "beta"),
     "\u03b3": (r"\ensuremath{\gamma}", "gamma"), "\u03b4": (r"\ensuremath{\delta}", "delta"),
     "\u03b5": (r"\ensuremath{\varepsilon}", "eps"), "\u03b8": (r"\ensuremath{\theta}", "theta"),

@@ -105,7 +105,7 @@ def _counts(records):
 
 
 # --------------------------------------------------------------------------- markdown
-_MD_SPECIAL = re.compile(r"([\\`*_\[\]<>|$#])")
+_MD_SPECIAL = re.compile(r"([\\`*_\[\]<>|$#~])")
 
 
 def _md(text):
@@ -140,9 +140,8 @@ def _md_step(r, shown):
     out = [f'<a id="{anchor(r.id)}"></a>', "", f"### {_md_code(r.id)}", "",
            f"- **Equation:** {eq}", f"- **Status:** {status}", f"- **Method:** {_md(r.method)}",
            f"- **Cites:** {cites}", "", f"**Claim.** {_md(r.claim)}", ""]
-    parts = claim_latex_parts(r.id)
-    for p in parts or []:
-        out += ["$$", p, "$$", ""]
+    for row in _math_rows(claim_latex_parts(r.id) or []):
+        out += ["$$", row, "$$", ""]
     if r.lines:
         out += ["**Derivation.**", "", _md_fence(_lines_of(r)), ""]
     return out

@@ -403,7 +403,7 @@ def _statuses_after(index, cites, own, sid, mutated_own):
     return status
 
 
-def run_mutants(names=None, mutants=None, progress=None):
+def run_mutants(names=None, mutants=None, progress=None, baseline=None):
     """Baseline run, then every mutant of a step of the lemmas ``names`` (default: all).
 
     Returns ``(rows, baseline records)``: one row per step of the named lemmas,
@@ -411,13 +411,18 @@ def run_mutants(names=None, mutants=None, progress=None):
     description, the step's own status under it, whether it was caught, the conclusions
     (:data:`CONCLUSIONS`) resting on the step and which of them turned failed, and seconds.
     ``caught`` is True/False for a step with mutants, None for a checked/argued step (no
-    mutant needed) and False for a proved/erratum step without one (``"note"`` says why)."""
+    mutant needed) and False for a proved/erratum step without one (``"note"`` says why).
+    ``baseline``: the records of a normal run of every lemma, if already computed."""
     from proofs.graph import validate
     from proofs.runner import available, load, run
 
     every = available()
     names = list(names) if names else every
-    baseline = run(every, as_json=True, times=False, out=io.StringIO())
+    bad = [n for n in names if n not in every]
+    if bad:
+        raise ValueError(f"names must be lemma names from {', '.join(every)}; got {', '.join(map(str, bad))}")
+    if baseline is None:
+        baseline = run(every, as_json=True, times=False, out=io.StringIO())
     lemmas = [load(n) for n in every]
     index = validate(lemmas)
     funcs = {s.id: s.func for lem in lemmas for s in lem.steps}
@@ -489,14 +494,15 @@ def _table(rows, out, seconds):
               f"{', '.join(bare) or 'none'}; {seconds:.1f} s\n")
 
 
-def main(names=None, as_json=False, out=None, mutants=None):
+def main(names=None, as_json=False, out=None, mutants=None, baseline=None):
     """Run the mutants of the lemmas ``names`` (default: all) and print a table (or, with
     ``as_json``, the JSON list of :func:`run_mutants` rows).  Returns the exit status: 1 if a
     mutant survived, a conclusion resting on a mutated step did not turn failed, or a proved /
-    erratum step has no mutant; else 0.  ``mutants`` replaces the registry (tests)."""
+    erratum step has no mutant; else 0.  ``mutants`` replaces the registry and ``baseline``
+    passes the records of a normal run already made (:func:`run_mutants`)."""
     out = sys.stdout if out is None else out
     t0 = time.perf_counter()
-    rows, _ = run_mutants(names, mutants)
+    rows, _ = run_mutants(names, mutants, baseline=baseline)
     if as_json:
         json.dump(rows, out, indent=1)
         out.write("\n")

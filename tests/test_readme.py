@@ -84,6 +84,6 @@ def test_readme_command_runs(command, tmp_path):
     assert proc.returncode == 0, f"{command!r} failed:\n{proc.stderr[-2000:]}"
     assert "Traceback" not in proc.stderr
     for token in argv:  # every output file the command names was written
-        if token.endswith((".json", ".png", ".obj", ".csv")) and not token.startswith("-"):
+        if token.endswith((".json", ".png", ".obj", ".csv", ".fold")) and not token.startswith("-"):
             path = tmp_path / token.split("=")[-1]
             assert path.exists() and path.stat().st_size > 0, f"{command!r} did not write {token}"
