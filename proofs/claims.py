@@ -23,8 +23,8 @@ import unicodedata
 from collections.abc import Mapping
 from typing import NamedTuple
 
-__all__ = ["CLAIMS", "ClaimLatex", "claims", "claim_errors", "claim_latex", "claim_latex_parts", "escape_latex",
-           "transliterate", "UNICODE_LATEX"]
+__all__ = ["CLAIMS", "ClaimLatex", "claims", "claim_errors", "claim_latex", "claim_latex_parts",
+           "escape_latex", "transliterate", "UNICODE_LATEX"]
 
 #: non-ASCII characters that may occur in claims and derivation lines: (LaTeX, ASCII).  The LaTeX
 #: avoids the characters verbatim environments make active (' ` - < > , ~), so the same
@@ -356,6 +356,7 @@ def _planar_claims(sp, k, c):
     f, l = PL.f, PL.l
     a, b, cc, d = sp.symbols("a b c d", positive=True)
     eps = sp.Symbol("epsilon", positive=True)
+    al_eps = sp.Symbol("alpha_epsilon", positive=True)
     O = sp.Function("O")
     thj = sp.Symbol("theta_j", real=True)
     F1, F2, Xj = sp.symbols("F_1 F_2 X_j")
@@ -378,10 +379,12 @@ def _planar_claims(sp, k, c):
                            eq(k["Arc"](F2, Xj), l - f * sp.cos(thj)), eq(k["Arc"](F1, Xj), l + f * sp.cos(thj)),
                            eq(a, l - f * sp.cos(th1)), eq(b, l + f * sp.cos(th1)),
                            eq(cc, l + f * sp.cos(th2)), eq(d, l - f * sp.cos(th2))),
-        "planar.angles": (eq(sp.sin(eps * a) * sp.sin(eps * d) * sp.sin(alpha),
+        # alpha_epsilon: the angle of the sphere slit with lengths eps a, ...; alpha: the planar one
+        "planar.angles": (eq(sp.sin(eps * a) * sp.sin(eps * d) * sp.sin(al_eps),
                              eps**2 * a * d * sp.sin(alpha) + O(eps**3)),
-                          eq(sp.sin(eps * a) * sp.sin(eps * d) * sp.cos(alpha),
-                             eps**2 * a * d * sp.cos(alpha) + O(eps**3))),
+                          eq(sp.sin(eps * a) * sp.sin(eps * d) * sp.cos(al_eps),
+                             eps**2 * a * d * sp.cos(alpha) + O(eps**3)),
+                          eq(sp.Limit(al_eps, eps, 0), alpha)),
         "planar.dg": (eq(ap("gtilde", 1, sp.cos(alpha)), dg), lt(dg, 0)),
         "planar.tfi": (eq(Nsym, eps**2 * Nn + O(eps**3)), eq(Dsym, eps**2 * Dd + O(eps**3)),
                        *(eq(t, e) for t, e in zip(tt, printed))),

@@ -261,7 +261,7 @@ def _latex(records, table):
         for r in records:
             if r.lemma == name:
                 body += _tex_step(r, shown) + [""]
-    body += [r"\section{Summary}", r"{\small", r"\begin{longtable}{@{}llllll@{}}",
+    body += [r"\section{Summary}", r"{\small", r"\begin{longtable}{@{}lllll@{}}",
              r"step & lemma & equation & status & own check\\ \hline\endhead"]
     for r in records:
         eq = _tt(r.equation) if r.equation else "--"
@@ -292,31 +292,3 @@ def render(records, lemmas, fmt):
     records = _check_records(records)
     table = _lemma_table(records, lemmas)
     return _markdown(records, table) if fmt == "markdown" else _latex(records, table)
-
-
-def main(names, fmt, out=None):
-    """Run the lemmas ``names`` (a list of lemma names; empty or None: every available lemma)
-    through :func:`proofs.runner.run` and write the document in format ``fmt`` to ``out`` (a
-    text stream; default ``sys.stdout``).  Returns the list of step records (a caller exits
-    with status 1 if one of them failed).  Raises ValueError for an unknown lemma or format."""
-    from proofs import runner
-
-    if fmt not in FORMATS:
-        raise ValueError(f"fmt must be one of {FORMATS}, got {fmt!r}")
-    if names is None:
-        names = []
-    if isinstance(names, str) or not hasattr(names, "__iter__"):
-        raise ValueError(f"names must be a list of lemma names, got {names!r}")
-    names = list(names) or runner.available()
-    unknown = [n for n in names if n not in runner.LEMMAS]
-    if unknown:
-        raise ValueError(f"names: unknown lemma(s) {', '.join(map(repr, unknown))}; choose from "
-                         f"{', '.join(runner.LEMMAS)}")
-    if out is not None and not hasattr(out, "write"):
-        raise ValueError(f"out must be a writable text stream or None, got {type(out).__name__}")
-    records = runner.run(names, as_json=True, times=False, out=io.StringIO())
-    lemmas = [runner.load(n) for n in runner.LEMMAS if n in {r.lemma for r in records}]
-    stream = sys.stdout if out is None else out
-    stream.write(render(records, lemmas, fmt))
-    stream.flush()
-    return records

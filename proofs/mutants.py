@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import contextlib
 import importlib
-import io
 import json
 import sys
 import time
@@ -38,7 +37,8 @@ from typing import Callable, ContextManager
 from proofs.core import Outcome, combine
 
 __all__ = ["Mutant", "CONCLUSIONS", "UNCOVERED", "registry", "clear_caches", "set_item",
-           "set_attr", "null_patch", "dependents", "run_mutant", "run_mutants", "main"]
+           "set_attr", "null_patch", "dependents", "baseline_run", "run_mutant", "run_mutants",
+           "main"]
 
 #: the conclusions of the proof graph (SM Sec. III, Cor. 1, Cor. 2, SM Sec. VI.A)
 CONCLUSIONS = ("convexity.spherical", "mobius.loop", "convexity.planar", "spring.taylor")
@@ -403,28 +403,53 @@ def _statuses_after(index, cites, own, sid, mutated_own):
     return status
 
 
-def run_mutants(names=None, mutants=None, progress=None, baseline=None):
+def baseline_run(lemmas):
+    """A normal run of ``lemmas`` (every lemma, in run order, as :func:`proofs.runner.run`
+    runs them): the list of :class:`~proofs.core.StepRecord`."""
+    from proofs.graph import validate
+
+    validate(lemmas)
+    resolved, records = {}, []
+    for lemma in lemmas:
+        records.extend(lemma.run(resolved))
+    return records
+
+
+def _check_lemmas(lemmas):
+    from proofs.core import Lemma
+
+    try:
+        lemmas = list(lemmas)
+    except TypeError:
+        lemmas = None
+    if not lemmas or not all(isinstance(lem, Lemma) for lem in lemmas):
+        raise ValueError("lemmas must be the proofs.core.Lemma objects of every lemma in run order "
+                         "(proofs.runner: [load(n) for n in available()])")
+    return lemmas
+
+
+def run_mutants(lemmas, names=None, mutants=None, progress=None, baseline=None):
     """Baseline run, then every mutant of a step of the lemmas ``names`` (default: all).
 
-    Returns ``(rows, baseline records)``: one row per step of the named lemmas,
-    ``{"id", "status", "mutants": [...], "caught"}`` where each mutant entry holds its
-    description, the step's own status under it, whether it was caught, the conclusions
-    (:data:`CONCLUSIONS`) resting on the step and which of them turned failed, and seconds.
-    ``caught`` is True/False for a step with mutants, None for a checked/argued step (no
-    mutant needed) and False for a proved/erratum step without one (``"note"`` says why).
-    ``baseline``: the records of a normal run of every lemma, if already computed."""
+    ``lemmas``: the Lemma objects of every lemma, in run order.  Returns ``(rows, baseline
+    records)``: one row per step of the named lemmas, ``{"id", "status", "own_status",
+    "mutants": [...], "caught"}`` where each mutant entry holds its description, the step's own
+    status under it, whether it was caught, the conclusions (:data:`CONCLUSIONS`) resting on the
+    step and which of them turned failed, and seconds.  ``caught`` is True/False for a step with
+    mutants, None for a checked/argued step (no mutant needed) and False for a proved/erratum
+    step without one (``"note"`` says why).  ``baseline``: the records of
+    :func:`baseline_run`, if already computed."""
     from proofs.graph import validate
-    from proofs.runner import available, load, run
 
-    every = available()
+    lemmas = _check_lemmas(lemmas)
+    every = [lem.name for lem in lemmas]
     names = list(names) if names else every
     bad = [n for n in names if n not in every]
     if bad:
         raise ValueError(f"names must be lemma names from {', '.join(every)}; got {', '.join(map(str, bad))}")
-    if baseline is None:
-        baseline = run(every, as_json=True, times=False, out=io.StringIO())
-    lemmas = [load(n) for n in every]
     index = validate(lemmas)
+    if baseline is None:
+        baseline = baseline_run(lemmas)
     funcs = {s.id: s.func for lem in lemmas for s in lem.steps}
     cites = {s: index[s][2] for s in index}
     own = {r.id: r.own_status for r in baseline}
@@ -494,23 +519,20 @@ def _table(rows, out, seconds):
               f"{', '.join(bare) or 'none'}; {seconds:.1f} s\n")
 
 
-def main(names=None, as_json=False, out=None, mutants=None, baseline=None):
-    """Run the mutants of the lemmas ``names`` (default: all) and print a table (or, with
-    ``as_json``, the JSON list of :func:`run_mutants` rows).  Returns the exit status: 1 if a
-    mutant survived, a conclusion resting on a mutated step did not turn failed, or a proved /
-    erratum step has no mutant; else 0.  ``mutants`` replaces the registry and ``baseline``
-    passes the records of a normal run already made (:func:`run_mutants`)."""
+def main(names=None, as_json=False, out=None, *, lemmas=None, mutants=None, baseline=None):
+    """``--mutants``: run the mutants of the lemmas ``names`` (default: all) and print a table
+    (or, with ``as_json``, the JSON list of :func:`run_mutants` rows).  ``lemmas``: the Lemma
+    objects of every lemma in run order (required; the runner passes them, so this module does
+    not import :mod:`proofs.runner`).  Returns the exit status: 1 if a mutant survived, a
+    conclusion resting on a mutated step did not turn failed, or a proved/erratum step has no
+    mutant; else 0.  ``mutants`` replaces the registry and ``baseline`` passes the records of a
+    normal run already made (:func:`baseline_run`)."""
     out = sys.stdout if out is None else out
     t0 = time.perf_counter()
-    rows, _ = run_mutants(names, mutants, baseline=baseline)
+    rows, _ = run_mutants(lemmas, names, mutants, baseline=baseline)
     if as_json:
         json.dump(rows, out, indent=1)
         out.write("\n")
     else:
         _table(rows, out, time.perf_counter() - t0)
     return 0 if all(r["caught"] is not False for r in rows) else 1
-
-
-if __name__ == "__main__":
-    _args = [a for a in sys.argv[1:] if a != "--json"]
-    sys.exit(main(_args or None, as_json="--json" in sys.argv[1:]))

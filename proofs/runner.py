@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import importlib.util
+import io
 import json
 import sys
 import textwrap
@@ -122,6 +123,34 @@ def _summary(records, times, out):
               + (f"; total {total:.1f} s" if times else "") + "\n")
 
 
+def write_document(names, fmt, out=None):
+    """Run the lemmas ``names`` (a list of lemma names; empty or None: every available lemma)
+    through :func:`run` and write the document in format ``fmt`` to ``out`` (a
+    text stream; default ``sys.stdout``).  Returns the list of step records (a caller exits
+    with status 1 if one of them failed).  Raises ValueError for an unknown lemma or format."""
+    from proofs.document import FORMATS, render
+
+    if fmt not in FORMATS:
+        raise ValueError(f"fmt must be one of {FORMATS}, got {fmt!r}")
+    if names is None:
+        names = []
+    if isinstance(names, str) or not hasattr(names, "__iter__"):
+        raise ValueError(f"names must be a list of lemma names, got {names!r}")
+    names = list(names) or available()
+    unknown = [n for n in names if n not in LEMMAS]
+    if unknown:
+        raise ValueError(f"names: unknown lemma(s) {', '.join(map(repr, unknown))}; choose from "
+                         f"{', '.join(LEMMAS)}")
+    if out is not None and not hasattr(out, "write"):
+        raise ValueError(f"out must be a writable text stream or None, got {type(out).__name__}")
+    records = run(names, as_json=True, times=False, out=io.StringIO())
+    lemmas = [load(n) for n in LEMMAS if n in {r.lemma for r in records}]
+    stream = sys.stdout if out is None else out
+    stream.write(render(records, lemmas, fmt))
+    stream.flush()
+    return records
+
+
 class _Formatter(argparse.HelpFormatter):
     """The description wrapped, the example lines of the epilog kept as written."""
 
@@ -147,7 +176,7 @@ def build_parser(prog="python -m proofs"):
                     "Exit status 1 if a step failed.",
         epilog=f"examples:\n  {prog} --list\n  {prog} area mobius --no-times\n"
                f"  {prog} --json slit\n  {prog} --graph\n  {prog} convexity --graph dot > g.dot\n"
-               f"  {prog} --facts")
+               f"  {prog} --facts\n  {prog} --format latex --out proofs.tex")
     parser.add_argument("lemmas", nargs="*", metavar="LEMMA",
                         help=f"lemmas to run (default: all). Known: {', '.join(LEMMAS)}")
     parser.add_argument("--json", action="store_true",
@@ -162,6 +191,12 @@ def build_parser(prog="python -m proofs"):
                         help="after the run, print the proof graph instead of the derivation: "
                              "a text tree of each conclusion and the steps it cites, or "
                              "Graphviz DOT with each node coloured by status (--graph dot)")
+    parser.add_argument("--format", choices=("markdown", "latex"), default=None,
+                        help="write the derivation as a document (one section per lemma, each "
+                             "step with its label, claim as mathematics, method, status and "
+                             "citations); the LaTeX compiles with pdflatex")
+    parser.add_argument("--out", default=None, metavar="FILE",
+                        help="with --format: write the document to FILE instead of stdout")
     parser.add_argument("--facts", action="store_true",
                         help="print the table of elementary facts the sign calculus may use "
                              "and exit")
@@ -191,7 +226,21 @@ def main(argv=None, prog="python -m proofs"):
         print("\n".join("  " + line for line in facts_table()))
         return 0
     names = args.lemmas or available()
-    if args.graph:
+    if args.out is not None and args.format is None:
+        parser.error("--out goes with --format")
+    if args.format:
+        out = sys.stdout
+        if args.out is not None:
+            try:
+                out = open(args.out, "w")   # checked before the lemmas run
+            except OSError as exc:
+                parser.error(f"argument --out: cannot write {args.out!r}: {exc.strerror}")
+        try:
+            records = write_document(names, args.format, out=out)
+        finally:
+            if out is not sys.stdout:
+                out.close()
+    elif args.graph:
         import io
 
         from proofs.graph import dot, tree

@@ -16,14 +16,16 @@ contexts (``fp``/``mp``/``iv``) a backend provides
   float64): ``split(x, offset=0)`` rounds a high-precision ``x - offset`` to ``(hi, lo)``,
   ``dd_add(hi, lo, x) = (hi + x) + lo`` and ``dd_sub(hi, lo, x) = (hi - x) + lo``.  Backends
   that carry enough digits in one number (mpmath) keep ``lo = 0`` and add it never;
+* ``eq_zero(x)``: the test ``x == 0`` of a branch (the far-end test of the derivatives);
 * ``errstate()``: a context in which IEEE division by zero and invalid operations do not warn
   (the kernels select the right value afterwards with ``where``).
 
 Backends here: :class:`Float64Backend` (numpy, vectorised; ``scalar=True`` uses the ``math``
 module on Python floats, for single-point calls), :class:`MpBackend` (a private mpmath
-context from :func:`numeric.input.precision.working`).  A ball-arithmetic backend (e.g.
-python-flint ``arb``) fits the same interface: ``where`` then decides on the comparison of
-balls and ``split`` returns ``(x, 0)``.
+context from :func:`numeric.input.precision.working`); the ball-arithmetic backend
+:class:`numeric.slits.backend_arb.ArbBackend` (python-flint ``arb``) implements the same
+interface (``eq_zero`` and ``where`` then decide on balls or raise, ``split`` returns
+``(x, 0)``).
 """
 from __future__ import annotations
 
@@ -50,6 +52,11 @@ class Backend:
     def mpf(self, x):
         """Alias of :meth:`convert` (mpmath spelling)."""
         return self.convert(x)
+
+    @staticmethod
+    def eq_zero(x):
+        """The test x == 0 (elementwise for arrays); a ball backend decides it or raises."""
+        return x == 0
 
 
 class Float64Backend(Backend):

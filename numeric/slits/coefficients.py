@@ -59,13 +59,21 @@ class SlitCoefficients:
         return {k: getattr(self, k) for k in self.__slots__ if hasattr(self, k)}
 
 
-def mp_coefficients(ctx, lengths, K, planar, mobius, a_minus_c, a_minus_d):
+def mp_coefficients(ctx, lengths, K, planar, mobius, a_minus_c, a_minus_d, ev=None,
+                    m_ge_p=None):
     """The coefficients of the module doc as mpf of ``ctx`` (a dict).
 
     ``lengths`` = exact (a, b, c, d), ``K`` exact; ``a_minus_c``, ``a_minus_d`` the exact
-    differences (so that m - p and the half-angle data do not cancel)."""
-    a, b, c, d = (eval_exact(ctx, v) for v in lengths)
-    Kv = eval_exact(ctx, K)
+    differences (so that m - p and the half-angle data do not cancel).  ``ctx`` needs
+    ``one, zero, mpf, sqrt, sin, cos``; ``ev(ctx, exact)`` evaluates an exact number (default
+    :func:`numeric.input.numbers.eval_exact`); ``m_ge_p``: the decision m >= p (i.e.
+    a <= c, since m - p = -s_{a+b} s_{a-c}) if the caller made it exactly, else it is taken
+    from the computed m and p.  (The ball path of :mod:`numeric.slits.enclose` passes an
+    Arb context, an exact Arb evaluator and the exact decision.)"""
+    if ev is None:
+        ev = eval_exact
+    a, b, c, d = (ev(ctx, v) for v in lengths)
+    Kv = ev(ctx, K)
     if planar:
         def s(t):
             return t
@@ -101,17 +109,19 @@ def mp_coefficients(ctx, lengths, K, planar, mobius, a_minus_c, a_minus_d):
         e0 = sa * sc + sb * sd
         # m - p = s_b s_c - s_a s_d = -s_{a+b} s_{a-c} (product form: no cancellation for
         # nearly parallelogram slits; a - c is taken exactly)
-        m_p = -s2l * s(eval_exact(ctx, a_minus_c))
+        m_p = -s2l * s(ev(ctx, a_minus_c))
         # half-angle data for sin^2(beta/2), sin^2(delta/2) (kernel.half_sines)
-        dl = eval_exact(ctx, a_minus_d) / 2
+        dl = ev(ctx, a_minus_d) / 2
         s1, s2 = (a + d) / 2, (b + c) / 2
         half = (s(dl), cosf(dl), s(s1), cosf(s1), s(s2), cosf(s2), Kv * p / 2, sa * sb,
                 sc * sd)
         Uq = 2 * m / p
+        if m_ge_p is None:
+            m_ge_p = bool(m >= p)
         cf = dict(N0=sd * s2l ** 2 / sb, e0=e0, e1=p * cos2l, h0=e0 / 2,
                   h1=s2l * s(a + d) / 2, mp2=m_p * m_p, cs2=Kv * s2l * s2l, half=half,
-                  qa=2 * p * m, qb=p * p, U=two if m >= p else Uq, mobius=False, p=p, m=m,
-                  ratio_bd=ratio_bd, two_m=2 * m, Uq=Uq, gamma_end=not m >= p)
+                  qa=2 * p * m, qb=p * p, U=two if m_ge_p else Uq, mobius=False, p=p, m=m,
+                  ratio_bd=ratio_bd, two_m=2 * m, Uq=Uq, gamma_end=not m_ge_p)
     N0 = cf["N0"]
     for k in SCALED_FIELDS[0]:
         cf[k + "n"] = cf[k] / N0

@@ -1,7 +1,7 @@
 r"""The closed forms of one slit and of the loop, written once for every backend.
 
 Each function takes a backend ``bk`` (:mod:`numeric.slits.backend`: float64 numpy arrays,
-float64 scalars, an mpmath context, later ball arithmetic) and coefficient objects
+float64 scalars, an mpmath context; :mod:`numeric.slits.backend_arb`: Arb balls) and coefficient objects
 (:class:`numeric.slits.coefficients.SlitCoefficients`) whose numbers belong to it.  This is
 the only transcription of the formulas; :mod:`numeric.slits.slit` and
 :mod:`numeric.slits.loop` only validate input, choose a backend and round results.
@@ -76,7 +76,7 @@ def _jet_parts(bk, cf, u, v, dU, order, slope=False, at_end=None):
         w2 = -bk.two * cf.e1n * w1 / D if order >= 2 else None
         return ww, w1, w2, D, cf.e1n
     two = bk.two
-    end = sq == 0  # q = 0: alpha = pi or gamma = pi, w' = w'' = +inf
+    end = bk.eq_zero(sq)  # q = 0: alpha = pi or gamma = pi, w' = w'' = +inf
     if at_end is not None:
         end = bk.logical_or(end, at_end)
     guard = bk.any(end)  # (no end point: skip the guards, same values)

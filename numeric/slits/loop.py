@@ -220,6 +220,16 @@ class Loop:
         with working(dps) as ctx:
             return result(_k.chain_rho(mp_backend(ctx), self._coeffs(ctx), ctx.zero), dps)
 
+    def enclose(self, x, digits=30, order=0):
+        """Certified ``arb`` ball containing g (``order`` 0), g' (1) or g'' (2) at the exact
+        ``x`` in [-1, c_r] (c_r itself enclosed by an interval Newton test), relative radius
+        <= 10^-digits (absolute 10^-2digits near 0); an ``arb`` x of positive radius gives an
+        enclosure of the range over it.  See :mod:`numeric.slits.enclose` (what is rigorous);
+        ``ValueError`` outside the domain or when ``digits`` are not reached."""
+        from numeric.slits.enclose import enclose_loop
+
+        return enclose_loop(self, x, digits, order)
+
     # ------------------------------------------------------------------ inputs
     def _allowed(self, cr):
         return f"the feasible domain [-1, c_r = {show_number(cr)}] of the loop"

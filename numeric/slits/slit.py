@@ -468,6 +468,19 @@ class Slit:
             bk, cf, u, v, dU, end = self._in_mp(ctx, x, dps)
             return result(_k.angles(bk, cf, u, v, dU), dps)
 
+    def enclose(self, name, x, digits=30):
+        """Certified ``arb`` ball containing ``name`` ("gbar", "gbar_prime", "gbar_second")
+        at the exact ``x`` (a float is its exact binary value; strings through the safe
+        grammar; SymPy and Fraction exact), with relative radius <= 10^-digits (absolute
+        10^-2digits near 0); an ``arb`` x of positive radius gives an enclosure of the range
+        over that interval.  Ball arithmetic on the kernel formulas with coefficients enclosed
+        from the exact sides; what is rigorous: :mod:`numeric.slits.enclose`.  ``ValueError``
+        outside the domain, for an interval straddling its end, or when ``digits`` are not
+        reached (the message names the point and the precision)."""
+        from numeric.slits.enclose import enclose_slit
+
+        return enclose_slit(self, name, x, digits)
+
     # ----------------------------------------------------------------- inverse
     def gbar_inverse(self, y, dps=None):
         """x = cos(alpha) with gbar(x) = y = cos(beta), y in [-1, gbar(x_min)].

@@ -55,7 +55,7 @@ NAMES = ("F", "L", "th1", "th2")
 PREC = 64
 #: points with L - F <= DEFAULT_MARGIN (thin slits, the edge L -> F) are outside the domain
 DEFAULT_MARGIN = 0.01
-#: a box that meets G = 0 becomes "boundary" once the radius of its G enclosure is <= this
+#: a box that may meet G = 0 becomes "boundary" once G varies by at most this over it
 BOUNDARY_TOL = 0.02
 #: the lemma's domain away from its degenerate edges
 FULL_DOMAIN = {"F": (0.05, 0.5), "L": (0.06, math.pi / 2 - 0.05),
@@ -160,16 +160,44 @@ def _abs_ball(x):
     return arb(0).union(x.abs_upper())
 
 
-def _quantities(F, A, B, jets):
+def _hull(*balls):
+    out = balls[0]
+    for b in balls[1:]:
+        out = out.union(b)
+    return out
+
+
+def _sin_cos(lo, hi):
+    """Enclosures of sin and cos over [lo, hi] (balls lo, hi; |lo|, |hi| < 3 pi): the hull of
+    the end values and of the extreme values +-1 at every k pi/2 the interval may contain."""
+    if lo.is_exact() and hi.is_exact() and lo == hi:
+        return lo.sin_cos()
+    s_lo, c_lo = lo.sin_cos()
+    s_hi, c_hi = hi.sin_cos()
+    s, c = _hull(s_lo, s_hi), _hull(c_lo, c_hi)
+    half = arb.pi() / 2
+    k0 = math.floor(float(lo.mid()) / (math.pi / 2)) - 1
+    for k in range(k0, math.ceil(float(hi.mid()) / (math.pi / 2)) + 2):
+        x = k * half
+        if not (hi < x or lo > x):     # the interval may contain k pi/2
+            if k % 2:
+                s = s.union(arb(1 if k % 4 in (1, -3) else -1))
+            else:
+                c = c.union(arb(1 if k % 4 == 0 else -1))
+    return s, c
+
+
+def _quantities(box, jets):
     """t^f_1..t^f_4 (eq:supp-sp-tfi), m = k2 s1 - k1 s2, tan F and S12 = sin(th1 - th2), as
-    jets over the balls F, A = th1, B = th2 (``jets=True``) or as balls.
+    jets over the box's (F, th1, th2) (``jets=True``) or, for a box of points, as balls.
 
     k^f_j = sqrt(cos^2 th_j + sin^2 th_j / cos^2 F), as printed."""
-    sF, cF = F.sin_cos()
-    tF = F.tan()
-    s1, c1 = A.sin_cos()
-    s2, c2 = B.sin_cos()
-    S12, C12 = (A - B).sin_cos()
+    (f0, f1), (a0, a1), (b0, b1) = box
+    sF, cF = _sin_cos(arb(f0), arb(f1))
+    tF = _hull(arb(f0).tan(), arb(f1).tan())      # tan is increasing on (0, pi/2)
+    s1, c1 = _sin_cos(arb(a0), arb(a1))
+    s2, c2 = _sin_cos(arb(b0), arb(b1))
+    S12, C12 = _sin_cos(arb(a0) - arb(b1), arb(a1) - arb(b0))
     if jets:
         z = arb(0)
         sF, cF, tF = _Jet(sF, [cF, z, z]), _Jet(cF, [-sF, z, z]), _Jet(tF, [1 + tF * tF, z, z])
@@ -215,20 +243,19 @@ def evaluate_box(box):
     """Ball enclosures over ``box`` ({name: (lo, hi)} of floats, names :data:`NAMES`).
 
     Keys: ``N_lo, N_hi, D_lo, D_hi`` (N, D over (F, th1, th2) at L = L_lo, L_hi; N and D are
-    affine in sin^2 L, so their range over the box is spanned by these), ``G`` (the convexity
-    function at L_lo, where it is largest), ``M`` (tan F cos L m at L_hi, where it is smallest),
-    ``G_line`` (G at the centre of (F, th1, th2), at L_lo and L_hi: two point balls) and the
+    affine in sin^2 L, so their range over the box is spanned by these), ``G_lo, G_hi`` (the
+    convexity function G, decreasing in L: its largest and smallest values are at L_lo, L_hi),
+    ``M`` (tan F cos L m at L_hi, where it is smallest), ``Nc_lo`` ... (centre values) and the
     split scores ``wN_lo`` ... (|df/dx_i| times the half-width, per (F, th1, th2)).
     Computed at :data:`PREC` bits; the precision is restored afterwards."""
     with _precision(PREC):
         ivs = [box["F"], box["th1"], box["th2"]]
-        X = [_ball(lo, hi) for lo, hi in ivs]
         c = [_centre(lo, hi) for lo, hi in ivs]
         dx = [_ball(lo, hi) - ci for (lo, hi), ci in zip(ivs, c)]
         r = [(hi - lo) / 2 for lo, hi in ivs]
-        qj = _quantities(*X, jets=True)
-        qc = _quantities(*(arb(v) for v in c), jets=False)
-        out = {"G_line": []}
+        qj = _quantities(ivs, jets=True)
+        qc = _quantities([(v, v) for v in c], jets=False)
+        out = {}
         for key, Lv in (("lo", box["L"][0]), ("hi", box["L"][1])):
             sl, cl = arb(Lv).sin_cos()
             sl2, cl2 = sl * sl, cl * cl
@@ -238,10 +265,8 @@ def evaluate_box(box):
                 out[f"{name}_{key}"] = _mean_value(jet, centre, dx)
                 out[f"{name}c_{key}"] = float(centre.mid())
                 out[f"w{name}_{key}"] = _widths(jet, r)
-            out["G_line"].append(qc["tF"] * cl * qc["m"] - sl * _abs_ball(qc["S12"]))
-            if key == "lo":
-                out["G"] = _convexity(qj, qc, sl, cl, dx)
-            else:
+            out[f"G_{key}"] = _convexity(qj, qc, sl, cl, dx)
+            if key == "hi":
                 out["M"] = qj["tF"].v * cl * qj["m"].v
         return out
 
@@ -290,9 +315,10 @@ def _decide(box, margin, boundary_tol):
     if n_ok and all(_positive(x) for x in d_lo):
         return "positive", {"N_lower": min(map(_lower, n_lo)), "D_lower": min(map(_lower, d_lo)),
                             "reason": "N > 0 and D > 0 (ball bounds)"}
-    if e["G"] <= 0:
+    if e["G_lo"] <= 0:
         return "excluded", {"reason": "not a convex void: G <= 0 on the box"}
-    if n_ok and _positive(e["M"]) and not e["G"] > 0 and float(e["G"].rad()) <= boundary_tol:
+    g_range = float(e["G_lo"].upper()) - float(e["G_hi"].lower())
+    if n_ok and _positive(e["M"]) and not e["G_hi"] > 0 and g_range <= boundary_tol:
         return "boundary", {"N_lower": min(map(_lower, n_lo)),
                             "reason": "meets G = 0: N > 0 on the box, D > 0 at its convex points "
                                       "(D = cos^2F (M - sin L |S12|)(M + sin L |S12|), M > 0)"}
@@ -311,7 +337,14 @@ def _split_axis(box, e, n_ok, margin):
         wf, wl = box["F"][1] - box["F"][0], box["L"][1] - box["L"][0]
         key = "L" if wl >= wf else "F"
         scores[key] = max(scores[key], max(scores.values()) * 1.01 + 1e-300)
+    if not all(math.isfinite(v) for v in scores.values()):   # no usable enclosure yet
+        dom = _DOMAIN_WIDTH
+        return max(NAMES, key=lambda n: (box[n][1] - box[n][0]) / dom[n])
     return max(scores, key=scores.get)
+
+
+#: widths that scale the coordinates when no enclosure guides the split (widest scaled)
+_DOMAIN_WIDTH = {n: FULL_DOMAIN[n][1] - FULL_DOMAIN[n][0] for n in NAMES}
 
 
 def _bisect(box, axis):

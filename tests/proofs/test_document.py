@@ -149,6 +149,17 @@ def test_latex_escapes_text_and_unicode_compiles(tmp_path):
     _compile(tmp_path, tex)
 
 
+@needs_tex
+def test_every_declared_character_compiles_in_text_and_verbatim(tmp_path):
+    every = "".join(CL.UNICODE_LATEX)
+    lemma = type("L", (), {"name": "demo", "title": "Title " + every, "intro": every})()
+    recs = [StepRecord("demo.all", None, every, every, "proved", 0.0, "demo",
+                       [every, "x " + every + " y"], [], "proved")]
+    tex = DOC.render(recs, [lemma], "latex")
+    assert tex.count(r"\DeclareUnicodeCharacter") == len(CL.UNICODE_LATEX)
+    _compile(tmp_path, tex)
+
+
 @pytest.mark.slow
 @needs_tex
 def test_full_document_compiles(tmp_path):
@@ -172,18 +183,18 @@ def test_render_and_main_refuse_bad_input(area_records):
     with pytest.raises(ValueError, match="lemmas"):
         DOC.render(area_records, 3, "markdown")
     with pytest.raises(ValueError, match="names"):
-        DOC.main(["nope"], "markdown", out=io.StringIO())
+        runner.write_document(["nope"], "markdown", out=io.StringIO())
     with pytest.raises(ValueError, match="names"):
-        DOC.main("area", "markdown", out=io.StringIO())
+        runner.write_document("area", "markdown", out=io.StringIO())
     with pytest.raises(ValueError, match="fmt"):
-        DOC.main(["area"], "pdf", out=io.StringIO())
+        runner.write_document(["area"], "pdf", out=io.StringIO())
     with pytest.raises(ValueError, match="out"):
-        DOC.main(["area"], "markdown", out="file.md")
+        runner.write_document(["area"], "markdown", out="file.md")
 
 
 def test_main_writes_the_document(area_records):
     out = io.StringIO()
-    records = DOC.main(["area"], "markdown", out=out)
+    records = runner.write_document(["area"], "markdown", out=out)
     assert [r.id for r in records] == [r.id for r in area_records]
     assert out.getvalue() == DOC.render(area_records, [runner.load("area")], "markdown")
 

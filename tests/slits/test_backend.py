@@ -14,7 +14,7 @@ from fractions import Fraction
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 
 import tests.strategies as S
 from numeric.input.precision import working
@@ -37,19 +37,49 @@ def _rel(value, ref, n):
 
 
 # ------------------------------------------------------------------------- slit, both backends
+def _float_bound(s, x, n):
+    """The documented float64 accuracy (numeric.slits.slit): 1e-14 inside the domain; near
+    the branch point x_lo, where gbar ~ sqrt(x - x_lo), the value error grows like
+    1e-16/sqrt(delta) and the n-th derivative's relative error like 1e-16/delta
+    (delta = (x - x_lo)/(1 - x_lo))."""
+    lo = s.domain()[0]
+    delta = (x - lo) / (1 - lo) if x < 1 else 1.0
+    if delta <= 0:
+        return math.inf
+    return max(1e-14, 4e-16 / math.sqrt(delta) if n == 0 else 4e-16 / delta)
+
+
+THIN = S.SlitParams(a=0.99999999999999, b=9.992007221626409e-15, c=9.992007221626409e-15,
+                    d=0.99999999999999, K=0.0, tag="long/K-zero")
+
+
 @settings(max_examples=40, deadline=None)
+@example(S.SlitPoint(slit=THIN, x=1.0, tag="long/K-zero/x-compact"))   # mp: once 28 digits
+@example(S.SlitPoint(slit=S.SlitParams(a=0.99, b=0.010000000000000009, c=0.010000000000000009,
+                                       d=0.99, K=0.0, tag="long/K-zero"),
+                     x=0.9997959391898786, tag="long/K-zero/x-near_lower"))  # x == x_lo
+@example(S.SlitPoint(slit=S.SlitParams(a=0.99, b=0.010000000000000009, c=9.992007221626409e-15,
+                                       d=0.99999999999999, K=9.86960440106962,
+                                       tag="near_pi/K-near_max"),
+                     x=0.9802139832076053, tag="near_pi/K-near_max/x-near_lower"))
 @given(S.slit_points())
 def test_float64_and_mp_backends_match_the_3d_reference(p):
-    """float64 keeps >= 14 digits, mpmath at 40 digits keeps >= 35, inside the domain and at
-    the compact end (the documented accuracy of numeric.slits.slit)."""
+    """float64 keeps >= 14 digits inside the domain and the documented accuracy near the branch
+    point x_lo (signed infinities for derivatives exactly at x_lo); mpmath at 40 digits keeps
+    >= 35 everywhere, including the compact end (numeric.slits.slit)."""
     s = Slit(*p.slit.args)
+    at_end = p.x == s.domain()[0] and p.x < 1
     for n, m in enumerate(METHODS):
         ref = ref_slit(p.slit, p.x, n, REF_DPS)
         f = getattr(s, m)(p.x)
-        assert isinstance(f, float) and math.isfinite(f), (m, p)
-        assert _rel(f, ref, n) <= 1e-14, (m, p, f, ref)
+        if at_end and n > 0:
+            assert f == (-math.inf if n == 1 else math.inf), (m, p, f)
+        else:
+            assert isinstance(f, float) and math.isfinite(f), (m, p)
+            assert _rel(f, ref, n) <= _float_bound(s, p.x, n), (m, p, f, ref)
         v = getattr(s, m)(p.x, dps=REF_DPS)
-        assert _rel(v, ref, n) <= mpmath.mpf(10) ** -35, (m, p, v, ref)
+        if not (at_end and n > 0):
+            assert _rel(v, ref, n) <= mpmath.mpf(10) ** -35, (m, p, v, ref)
 
 
 @settings(max_examples=25, deadline=None)
