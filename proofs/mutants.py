@@ -44,10 +44,7 @@ __all__ = ["Mutant", "CONCLUSIONS", "UNCOVERED", "registry", "clear_caches", "se
 CONCLUSIONS = ("convexity.spherical", "mobius.loop", "convexity.planar", "spring.taylor")
 
 #: proved/erratum steps that cannot have a caught mutant, and why
-UNCOVERED = {
-    "spring.delta": "the step returns a fixed erratum Outcome (a printed triangle-inequality "
-                    "argument); it computes nothing that a mutant could perturb",
-}
+UNCOVERED = {}
 
 _PACKAGES = ("sqk_symbolic", "proofs")
 
@@ -318,6 +315,9 @@ def registry():
         # ---- spring
         ("spring.alpha_hat", "eq:cosc1hatsk closed form: sign of s_a s_b c_d cos(beta_1) flipped",
          set_attr(SPR, "c1hat_closed_form", lambda orig: lambda *a: orig(*a) - 2 * a[1] * a[3] * a[4] * a[8])),
+        ("spring.delta", "Delta_S = |c_1 - c_hat_1| -> |c_1 - c_hat_1| + c_1/100",
+         set_attr("proofs.spring", "spring_elongation_rule",
+                  lambda orig: lambda c1, ch: orig(c1, ch) + c1 / 100)),
         ("spring.betaL", "eq:cosbeta1L: numerator c_d - c_a cos q -> c_d + c_a cos q",
          set_item(SPR, "PRINTED", "eq:cosbeta1L",
                   lambda v: 2 * sp.Symbol("c_d", real=True) - v)),

@@ -336,7 +336,7 @@ for _sid, _cites in {
     "planar.denominator": ["planar.tfi", "planar.angles"],
     "planar.positive": ["planar.ddgp", "planar.numerator", "planar.denominator"],
     "planar.parallelogram": ["planar.tfi", "planar.parallelogram_iff", "mobius.loop"],
-    "convexity.planar": ["planar.positive", "planar.parallelogram", "convexity.composition",
-                         "convexity.roots"],
+    "convexity.planar": ["planar.dg", "planar.positive", "planar.parallelogram",
+                         "convexity.composition", "convexity.roots"],
 }.items():
     LEMMA.cite(_sid, _cites)

@@ -176,7 +176,7 @@ def build_parser(prog="python -m proofs"):
                     "Exit status 1 if a step failed.",
         epilog=f"examples:\n  {prog} --list\n  {prog} area mobius --no-times\n"
                f"  {prog} --json slit\n  {prog} --graph\n  {prog} convexity --graph dot > g.dot\n"
-               f"  {prog} --facts\n  {prog} --format latex --out proofs.tex")
+               f"  {prog} --facts\n  {prog} --format latex --out proofs.tex\n  {prog} --mutants")
     parser.add_argument("lemmas", nargs="*", metavar="LEMMA",
                         help=f"lemmas to run (default: all). Known: {', '.join(LEMMAS)}")
     parser.add_argument("--json", action="store_true",
@@ -197,6 +197,10 @@ def build_parser(prog="python -m proofs"):
                              "citations); the LaTeX compiles with pdflatex")
     parser.add_argument("--out", default=None, metavar="FILE",
                         help="with --format: write the document to FILE instead of stdout")
+    parser.add_argument("--mutants", action="store_true",
+                        help="run the registered mutant of every proved/erratum step "
+                             "(proofs.mutants) and print a table (JSON with --json); exit status "
+                             "1 if a mutant survives or a proved step has none")
     parser.add_argument("--facts", action="store_true",
                         help="print the table of elementary facts the sign calculus may use "
                              "and exit")
@@ -225,6 +229,11 @@ def main(argv=None, prog="python -m proofs"):
         print("Elementary facts of the sign calculus (sqk_symbolic.signs):")
         print("\n".join("  " + line for line in facts_table()))
         return 0
+    if args.mutants:
+        from proofs import mutants
+
+        return mutants.main(args.lemmas or None, as_json=args.json,
+                            lemmas=[load(n) for n in available()])
     names = args.lemmas or available()
     if args.out is not None and args.format is None:
         parser.error("--out goes with --format")

@@ -118,18 +118,37 @@ def _alpha_hat():
     )
 
 
+def spring_elongation_rule(c1, c_hat):
+    """The corrected rule of SM Sec. VI.A: the spring length Delta_S = |c_1 - c_hat_1|."""
+    return abs(c1 - c_hat)
+
+
 @LEMMA.step("spring.delta", equation=None,
             claim="the spring elongation is Delta_S = |c_1 - c_hat_1| (SM text prints "
                   "|c_1 - c-bar_1| and then defines c_hat_1: typo)")
 def _delta():
-    return erratum(
-        "exact: spherical triangle inequality",
+    from numeric.slits.reference_spring import single_spring_3d
+
+    # the spring measured on the configuration built from rigid panels in 3D: Y at arc c_1
+    # from the remaining hinge of Q_1 towards the other half of the cut hinge
+    worst, n = mpmath.mpf(0), 0
+    for sl, K in ((GENERAL, 1), (_mob(MOBIUS), "0.1")):
+        for xv in ("-0.9", "-0.4", "-0.1"):
+            g = single_spring_3d(sl, mpmath.mpf(K), mpmath.mpf(xv), dps=40)
+            rule = spring_elongation_rule(mpmath.mpf(sl[0][2]), g["c_hat"])
+            worst = max(worst, abs(g["spring_length"] - rule) / max(rule, mpmath.mpf(10) ** -30))
+            n += 1
+    ok = worst < mpmath.mpf(10) ** -14   # the measured spring length carries ~16 digits
+    return (erratum if ok else failed)(
+        "spherical triangle inequality; the rule checked on the 3D panel configuration "
+        f"({n} points, 40 digits)",
         "The free panel Q_1 turns about its remaining hinge P (X2 or F1); its other end runs on the",
         "circle of geodesic radius c_1 about P. The other half of the cut hinge is at distance",
         "c_hat_1 from P. For a point Y on that circle, the triangle inequality gives",
         "|Y - hinge| >= |c_hat_1 - c_1|, with equality on the great circle through both points",
         "(the spring collinear with the panel edge, as the SM states). Hence the shortest spring",
         "is Delta_S = |c_1 - c_hat_1| and E_S = (k_S/2)(c_1 - c_hat_1)^2 (printed E_S agrees).",
+        f"Measured spring length on the 3D configuration vs |c_1 - c_hat_1|: relative {_fmt(worst)}.",
         "Printed text: 'Delta_S = |c_1 - \\bar c_1|, where \\hat c_1 is the top side length': the",
         "bar is a typo for the hat (no quantity c-bar_1 is defined).",
     )

@@ -63,10 +63,12 @@ class Tessellation(SquarePattern):
         """The four loop slits (``Slit`` objects), in the order of :meth:`loop`."""
         return _kinematics.loop_slits(self, dps)
 
-    def compatible_states(self, dps=None, n_grid=64, tol=None):
-        """All compatible cos(omega*) (1 or 2 values, -1 always included); see
+    def compatible_states(self, dps=None, n_grid=64, tol=None, certify=False, digits=30):
+        """All compatible cos(omega*) (1 or 2 values, -1 always included); ``certify=True``
+        (3 x 3): certified ``arb`` balls with a ``.certificate``; see
         :func:`numeric.patterns.kinematics.compatible_states`."""
-        return _kinematics.compatible_states(self, dps=dps, n_grid=n_grid, tol=tol)
+        return _kinematics.compatible_states(self, dps=dps, n_grid=n_grid, tol=tol,
+                                             certify=certify, digits=digits)
 
     def design(self, cos_omega_star, **kw):
         """Pattern near the given cut ratios compatible at cos(omega*) (eq:supp-sp-opt-loop);

@@ -11,7 +11,8 @@ from numeric.patterns.errors import (DeploymentDomainError, FloppyTessellationEr
                                      IncompatibleCountError)
 from numeric.patterns.inputs import dps_arg, int_option, pattern_arg, real_option
 from numeric.patterns.placement import deploy
-from numeric.patterns.propagation import _mpf, loop_mismatch, loop_slits, propagate
+from numeric.patterns.propagation import _mpf, loop_mismatch, loop_of, loop_slits, propagate
+from numeric.slits.loop import FloppyLoopError
 
 __all__ = ["feasible_interval", "compatible_states"]
 
@@ -84,8 +85,16 @@ def _refine_root(tess, x0, lo, hi, dps):
         return result(x, dps)
 
 
-def compatible_states(tess, dps=None, n_grid=64, tol=None):
+def compatible_states(tess, dps=None, n_grid=64, tol=None, certify=False, digits=30):
     """Every cos(omega*) in the feasible domain where all residuals vanish, ascending.
+
+    ``certify=True`` (3 x 3 tessellations): the certified states of the loop around P[2,2]
+    (:meth:`numeric.slits.loop.Loop.compatible_states` with ``certify=True``: ``arb`` balls
+    each containing exactly one root of g(x) = x on [-1, c_r], the rest proved root-free,
+    radius <= 10^-digits (1 + |x|), ``.certificate``).  For 3 x 3 the four loop slits are
+    all the slits, so these are the compatible states of the tessellation (of the loop of
+    its slit sides as stored in float64).  For larger M x N the states must close every
+    loop of the relaxed tessellation at once, which is not certified: ``ValueError``.
 
     Search: by Theorem 1 the compatible states of the tessellation are among the roots of
     the convex loop mismatch h (:func:`loop_mismatch`) of the 3 x 3 part around ``P[2,2]``:
@@ -102,6 +111,10 @@ def compatible_states(tess, dps=None, n_grid=64, tol=None):
     from scipy.optimize import brentq
 
     pattern_arg(tess)
+    if not isinstance(certify, (bool, np.bool_)):
+        raise ValueError(f"certify must be True or False, got {certify!r}")
+    if certify:
+        return _certified(tess, digits)
     dps = dps_arg(dps)
     n_grid = int_option(n_grid, "n_grid", 2, 10000)
     side = float(tess.side)
@@ -189,3 +202,22 @@ def compatible_states(tess, dps=None, n_grid=64, tol=None):
 def _refine_endpoint(tess, x, dps):
     with working(dps) as ctx:
         return result(ctx.mpf(x), dps)
+
+
+def _certified(tess, digits):
+    """Certified states of a 3 x 3 tessellation (see :func:`compatible_states`)."""
+    if tess.M < 3 or tess.N < 3:
+        raise FloppyTessellationError(
+            "a strip (M or N = 2) is rigidly deployable: every cos(omega) is compatible")
+    if (tess.M, tess.N) != (3, 3):
+        raise ValueError(
+            f"certify=True is implemented for 3 x 3 tessellations only, got {tess.M} x "
+            f"{tess.N}: the compatible states of a larger relaxed tessellation must close "
+            "every loop at once, and only the single-loop case is certified (use "
+            "certify=False)")
+    try:
+        return loop_of(tess).compatible_states(certify=True, digits=digits)
+    except FloppyLoopError:
+        raise FloppyTessellationError(
+            "floppy tessellation: the loop around P[2,2] is the identity (planar "
+            "parallelograms), every cos(omega) is compatible") from None

@@ -194,7 +194,11 @@ class MpBackend(Backend):
         return self.zero if x._mpf_[0] else x  # sign bit set: x < 0 (or -inf)
 
     def split(self, x, offset=0):
-        return (x - offset if offset else x), self.zero
+        """(x - offset, 0) with the difference exact (more bits than the context carries
+        where x is near offset: Uq - 1 for a slit with tiny Uq keeps all digits of Uq)."""
+        if not offset:
+            return x, self.zero
+        return self.ctx.fsub(x, offset, exact=True), self.zero
 
     @staticmethod
     def dd_add(hi, lo, x):

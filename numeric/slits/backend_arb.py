@@ -69,6 +69,10 @@ class ArbBackend(Backend):
         self.zero, self.one, self.two, self.half = arb(0), arb(1), arb(2), arb(1) / 2
         self.inf = arb.pos_inf()
         self.pi = arb.pi()
+        # the hot operations as the C methods themselves (no Python frame per call)
+        self.sqrt, self.sin, self.cos = arb.sqrt, arb.sin, arb.cos
+        self.isfinite, self.isnan = arb.is_finite, arb.is_nan
+        self.minimum, self.maximum, self.max0 = arb.min, arb.max, arb.nonnegative_part
 
     @staticmethod
     def convert(x):

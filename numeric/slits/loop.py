@@ -327,8 +327,13 @@ class Loop:
             return (result(-ctx.one, dps), result(self._cr_ctx(ctx, dps), dps))
 
     # ------------------------------------------------------------------ compatible states
-    def compatible_states(self, dps=None):
+    def compatible_states(self, dps=None, certify=False, digits=30, use_lemma=True):
         """Sorted roots of g(x) = x on [-1, c_r] (eq:sp-comp), always starting with -1.
+
+        ``certify=True``: a list of ``arb`` balls, each containing exactly one root, with the
+        rest of [-1, c_r] proved root-free, radius <= 10^-digits (1 + |x|), and a
+        ``.certificate`` dict (:mod:`numeric.slits.certify_states`; ``use_lemma``: stop
+        once two roots are certified, by the convexity lemma).  ``dps`` is then unused.
 
         g is strictly convex (SM Sec. III) unless floppy, so there is at most one root
         besides -1: it exists iff g'(-1) < 1 and g(c_r) >= c_r; it is the root of the
@@ -337,9 +342,15 @@ class Loop:
         Moebius loops (K > 0): exactly [-1, 1] (eq:sp-para-loop).
         """
         dps = _dps(dps)
+        if not isinstance(certify, bool):
+            raise ValueError(f"certify must be True or False, got {certify!r}")
         if self.is_floppy:
             raise FloppyLoopError("planar loop of parallelograms: g(x) = x for every x "
                                   "(rigidly deployable, every state compatible)")
+        if certify:
+            from numeric.slits.certify_states import certify_loop_states
+
+            return certify_loop_states(self, digits, use_lemma)
         if dps is None:
             if self.is_mobius:
                 return [-1.0, 1.0]

@@ -120,6 +120,8 @@ __all__ = ["Slit", "SlitCoefficients", "solve_increasing", "SNAP_ULPS"]
 #: closure a+b-c-d of float input up to this many ulps of a+b is treated as rounding
 SNAP_ULPS = 8
 _SYMPY_ZERO = mpmath.mpf("1e-40")
+#: extra bits of the mpmath coefficient evaluation (see Slit._mp_dict)
+_COEFF_GUARD_BITS = 96
 _X_NAME = "x = cos(alpha)"
 #: points per chunk of the vectorised float64 evaluation (temporaries stay in cache)
 _CHUNK = 8192
@@ -249,9 +251,17 @@ class Slit:
 
     # ----------------------------------------------------------------- coefficients
     def _mp_dict(self, ctx):
-        return mp_coefficients(ctx, self.lengths, self.K, self.planar,
-                               self.is_mobius and not self._force_general,
-                               self._a_minus_c, self._a_minus_d)
+        """Coefficients in ``ctx``, computed with ``_COEFF_GUARD_BITS`` more bits (sines of
+        arguments near pi/sqrt(K) and Uq near 0 cancel; the extra bits are cheap, the
+        coefficients are cached per precision)."""
+        prec = ctx.prec
+        ctx.prec = prec + _COEFF_GUARD_BITS  # a private context (working), never the global
+        try:
+            return mp_coefficients(ctx, self.lengths, self.K, self.planar,
+                                   self.is_mobius and not self._force_general,
+                                   self._a_minus_c, self._a_minus_d)
+        finally:
+            ctx.prec = prec
 
     def _coeffs_float(self):
         key = ("f", self._force_general)

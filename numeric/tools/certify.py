@@ -291,6 +291,11 @@ def _positive(x):
     return x > 0 and x.lower() > 1e-12 * (abs(x.mid()) + x.rad())
 
 
+def _negative_or_zero(x):
+    """x <= 0 certainly, with the relative safety margin of :func:`_positive`."""
+    return x <= 0 and -x.upper() >= 1e-12 * (abs(x.mid()) + x.rad())
+
+
 def _lower(x):
     """A float <= the ball's lower end."""
     return math.nextafter(float(x.lower()), -math.inf)
@@ -315,7 +320,7 @@ def _decide(box, margin, boundary_tol):
     if n_ok and all(_positive(x) for x in d_lo):
         return "positive", {"N_lower": min(map(_lower, n_lo)), "D_lower": min(map(_lower, d_lo)),
                             "reason": "N > 0 and D > 0 (ball bounds)"}
-    if e["G_lo"] <= 0:
+    if _negative_or_zero(e["G_lo"]):
         return "excluded", {"reason": "not a convex void: G <= 0 on the box"}
     g_range = float(e["G_lo"].upper()) - float(e["G_hi"].lower())
     if n_ok and _positive(e["M"]) and not e["G_hi"] > 0 and g_range <= boundary_tol:

@@ -55,6 +55,8 @@ __all__ = ["sweep_states", "serial_states", "grid_points", "grid_values", "read_
 
 #: the most grid points of one sweep (and the most values of one axis)
 MAX_POINTS = 1_000_000
+#: seconds to wait for the scheduler of ``--scheduler``
+CONNECT_TIMEOUT = 20
 #: the most grid points of one cluster task (a task costs milliseconds of scheduling)
 MAX_CHUNK = 16
 
@@ -393,7 +395,7 @@ def sweep_states(M, N, kbs, kds, Ks, sides, out, workers=2, scheduler=None, prog
     bar = None
     try:
         if store.todo:
-            with _client(workers, scheduler, quiet=not progress) as client:
+            with _client(workers, scheduler) as client:
                 bar = progress_bar(len(store.todo), "sweep", quiet=not progress, unit="pt")
                 _run_on(client, M, N, store, bar, on_result)
     finally:
@@ -403,8 +405,25 @@ def sweep_states(M, N, kbs, kds, Ks, sides, out, workers=2, scheduler=None, prog
     return store.finish()
 
 
+def _ignore_interrupt():
+    """A worker plugin: the worker process ignores SIGINT (set in its main thread).  The
+    class is made here, so that importing this module does not import dask; dask sends it
+    to the workers by value."""
+    from distributed.diagnostics.plugin import WorkerPlugin
+
+    class IgnoreInterrupt(WorkerPlugin):
+        def setup(self, worker):
+            import signal
+            import threading
+
+            if threading.current_thread() is threading.main_thread():
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    return IgnoreInterrupt()
+
+
 @contextmanager
-def _client(workers, scheduler, quiet):
+def _client(workers, scheduler):
     """A dask client on the given scheduler, or on a local cluster started (and always
     stopped) here."""
     import logging
@@ -413,7 +432,7 @@ def _client(workers, scheduler, quiet):
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
-        client = Client(scheduler, timeout="30s", set_as_default=False)
+        client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
         try:
             yield client
         finally:
@@ -424,10 +443,13 @@ def _client(workers, scheduler, quiet):
         warnings.filterwarnings("ignore", message="Port .* is already in use")
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=None, host="127.0.0.1",
-                               silence_logs=logging.ERROR if quiet else logging.WARNING)
+                               silence_logs=logging.ERROR)
     try:
         client = Client(cluster, set_as_default=False)
         try:
+            # Ctrl-C reaches every process of the terminal: the workers leave it to this
+            # process, which stops the cluster in order (also workers restarted later)
+            client.register_plugin(_ignore_interrupt(), name="sqk-ignore-sigint")
             yield client
         finally:
             client.close()
@@ -439,10 +461,15 @@ def _run_on(client, M, N, store, bar, on_result):
     """Submit the points still to do in chunks of at most :data:`MAX_CHUNK` (at least 8
     chunks per worker thread; a window of them in flight) and store the records of each
     chunk as it completes."""
+    from concurrent.futures import CancelledError
+
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
 
-    nthreads = sum(client.nthreads().values()) or 1
+    nthreads = sum(client.nthreads().values())
+    if nthreads == 0 and bar is not None:
+        bar.write("the cluster has no workers yet: waiting for them", file=sys.stderr)
+    nthreads = max(nthreads, 1)
     todo = store.todo
     size = max(1, min(MAX_CHUNK, len(todo) // (8 * nthreads)))
     pending = iter([todo[i:i + size] for i in range(0, len(todo), size)])
@@ -460,7 +487,12 @@ def _run_on(client, M, N, store, bar, on_result):
             recs = fut.result()
         except KilledWorker as exc:
             raise SweepError(f"a grid point was lost with its worker too many times ({exc}); "
-                             f"{store.computed} new records saved, run again to resume") from None
+                             f"{store.computed} new records saved, run again to resume"
+                             ) from None
+        except CancelledError:
+            raise SweepError(f"the cluster cancelled the sweep (scheduler restarted?); "
+                             f"{store.computed} new records saved, run again to resume"
+                             ) from None
         except ImportError as exc:
             raise SweepError(f"the workers cannot run the sweep ({exc}); install this package "
                              f"on every worker") from None

@@ -221,6 +221,37 @@ def test_worker_killed_mid_run(tmp_path, serial_file, cluster):
         assert victim not in client.run(os.getpid).values()
 
 
+def test_lost_cluster_is_reported_and_resumed(tmp_path, serial_file, cluster):
+    """A scheduler that gives up on a point at the first lost worker (allowed_failures 0):
+    the sweep stops with SweepError, the records so far stay on disk, a rerun completes."""
+    from distributed import Client
+
+    with Client(cluster.scheduler_address, set_as_default=False) as client:
+        victim = sorted(client.run(os.getpid).values())[0]
+    seen = []
+
+    def kill_once(rec):
+        if not seen:
+            os.kill(victim, signal.SIGKILL)
+        seen.append(rec)
+
+    out = tmp_path / "s.jsonl"
+    before = cluster.scheduler.allowed_failures
+    cluster.scheduler.allowed_failures = 0
+    try:
+        with pytest.raises(sweep.SweepError, match="run again to resume"):
+            sweep_states(3, 3, KB, KD, [1], [SIDE], str(out),
+                         scheduler=cluster.scheduler_address, progress=False,
+                         on_result=kill_once)
+    finally:
+        cluster.scheduler.allowed_failures = before
+    partial = _lines(out)
+    assert 1 <= len(partial) < 9 and set(partial) <= set(serial_file)
+    res = sweep_states(3, 3, KB, KD, [1], [SIDE], str(out), scheduler=cluster.scheduler_address,
+                       progress=False)
+    assert res.computed == 9 - len(partial) and _lines(out) == serial_file
+
+
 def test_interrupted_cluster_sweep_resumes(tmp_path, serial_file):
     """Ctrl-C after 3 records: the command's own cluster is stopped, the 3 records are on
     disk; the serial resume computes the other 6."""
