@@ -12,9 +12,10 @@ from the package).  The void is convex iff G = M - sin L |S12| > 0, M = tan F co
 m = k2 sin th1 - k1 sin th2, S12 = sin(th1 - th2).  The certificate covers its domain (a box
 minus the points with L - F <= margin) by boxes with verdicts
 
-* ``positive``: N > 0 and D > 0 on the whole box;
-* ``excluded``: L - F <= margin on the whole box, or G <= 0 on the whole box (no convex void);
-* ``boundary``: N > 0 and M > 0 on the whole box; then D > 0 at every convex point of it,
+* ``positive``: N > 0 and D > 0 on the box's points with L - F >= margin;
+* ``excluded``: L - F <= margin on the whole box, or G <= 0 on the box's points with
+  L - F >= margin (no convex void);
+* ``boundary``: N > 0 and M > 0 there; then D > 0 at every convex point of it,
   because D = cos^2 F (M - sin L |S12|)(M + sin L |S12|) exactly (verified here as a
   polynomial identity, with sin F = tan F cos F).
 
@@ -24,8 +25,10 @@ How the checker re-establishes a verdict (python-flint ``arb`` balls, 64 bits, p
 restored afterwards).  On the domain, 0 < L < pi/2 (checked), so u = sin^2 L increases with L;
 N and D are affine in u, hence their extremes over a box are at L = L_lo or L = L_hi.  M and
 G decrease in L (tan F > 0, m > 0 since sin th1 > 0 > sin th2, cos L decreases, sin L
-increases).  At a fixed L, a function f of (F, th1, th2) is enclosed over the box by the
-mean-value form f(c) + sum_i df/dx_i(X) (X_i - c_i), intersected with the plain ball value;
+increases).  A box's points with L - F >= margin have L >= F_lo + margin, so the lower L end
+used is max(L_lo, F_lo + margin); a box with L - F <= margin everywhere holds no point of the
+domain (its verdict holds vacuously).  At a fixed L, a function f of (F, th1, th2) is enclosed
+over the box by the mean-value form f(c) + sum_i df/dx_i(X) (X_i - c_i), intersected with the plain ball value;
 the derivatives are computed by forward differentiation in ball arithmetic, sin and cos over
 an interval by their end values and the extremes +-1 inside.
 
@@ -76,7 +79,7 @@ def _num(x, where):
         raise CertificateError(f"{where}: expected a number, got {x!r}")
     if isinstance(x, float) and not math.isfinite(x):
         raise CertificateError(f"{where}: expected a finite number, got {x!r}")
-    if isinstance(x, int) and float(x) != x:
+    if isinstance(x, int) and not (abs(x) < 2 ** 1000 and float(x) == x):
         raise CertificateError(f"{where}: {x!r} is not a binary float")
     return float(x)
 
@@ -359,15 +362,19 @@ def _factorisation_ok():
 def _verdict(i, b, verdict, margin):
     """None if the box's verdict holds, else the reason (one line)."""
     L0, L1 = b["L"]
+    if verdict not in VERDICTS:
+        return f"{_show(i, b, verdict)}: unknown verdict (expected one of {', '.join(VERDICTS)})"
+    if Fraction(L1) - Fraction(b["F"][0]) <= Fraction(margin):
+        return None      # L - F <= margin on the whole box: no point of the domain
+    if Fraction(b["F"][0]) + Fraction(margin) > Fraction(L0):
+        # points with L < F_lo + margin have L - F < margin: outside the domain, so the box
+        # is checked on L in [F_lo + margin, L_hi] (the ball arb(F_lo) + arb(margin))
+        L0 = arb(b["F"][0]) + arb(margin)
     if verdict == "excluded":
-        if Fraction(L1) - Fraction(b["F"][0]) <= Fraction(margin):
-            return None
         g = _Box(b).G(L0)
         if g <= 0:
             return None
         return f"{_show(i, b, verdict)}: neither L - F <= {margin!r} nor G <= 0 (G <= {float(g.upper()):.3g})"
-    if verdict not in ("positive", "boundary"):
-        return f"{_show(i, b, verdict)}: unknown verdict (expected one of {', '.join(VERDICTS)})"
     box = _Box(b)
     for L in (L0, L1):
         n = box.N(L)

@@ -125,6 +125,25 @@ class StepRecord:
                 "cites": list(self.cites), "seconds": round(self.seconds, 3),
                 "lemma": self.lemma}
 
+    def _repr_latex_(self):
+        """Notebook/LaTeX display: ``$$ id: claim [status] $$`` with the claim's formula from
+        :func:`proofs.claims.claim_latex` (its text when the step has no expression)."""
+        from numeric.exports.reprs import step_latex
+        from proofs.claims import claim_latex, escape_latex
+
+        tex = claim_latex(self.id, self.claim)
+        return step_latex(escape_latex(self.id), tex.latex, tex.from_sympy, self.status)
+
+    def _repr_html_(self):
+        """Notebook display: a table of id, equation, claim, status, method, time, cites."""
+        from numeric.exports.reprs import step_html
+        from proofs.claims import claim_latex_parts
+
+        parts = claim_latex_parts(self.id)
+        return step_html(self.id, self.equation, self.claim, self.status, self.method,
+                         self.seconds, self.cites, r",\quad ".join(parts) if parts else None,
+                         self.own_status)
+
 
 @dataclass
 class _Step:

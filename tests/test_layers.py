@@ -177,3 +177,14 @@ def test_the_text_evaluation_scan_finds_each_form():
              "f = sympy.parse_expr(t)\n")
     assert len(_text_evaluations(probe, "probe")) == 6
     assert _text_evaluations("S = math.sin\nx = S(1)\nimport re\nre.compile('a')\n", "ok") == []
+
+
+def test_commands_dispatch_down_the_layers():
+    # the sqk dispatcher imports its commands by name (not an import statement): each command
+    # module is in the layer of the tools or below, and exists
+    from numeric.tools.cli import COMMANDS
+
+    rank = _rank("numeric.tools.cli")
+    for name, (module, _help) in COMMANDS.items():
+        assert module in MODULES, f"sqk {name}: no module {module}"
+        assert _rank(module) <= rank, f"sqk {name}: {module} is above the tools layer"

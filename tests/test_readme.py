@@ -58,7 +58,7 @@ def _command_lines():
 
 COMMANDS = _command_lines()
 #: commands that take more than a few seconds run only with -m slow
-SLOW = ("sqk check", "python -m proofs", "sqk prove", "sqk bench")
+SLOW = ("sqk check", "python -m proofs", "sqk prove", "sqk bench", "sqk sweep")
 #: regenerates the README's own figures in the checkout: tested with an output folder in
 #: tests/tools/test_figures.py instead
 EXCLUDED = ("python -m numeric.figures.make_figures",)
@@ -84,6 +84,7 @@ def test_readme_command_runs(command, tmp_path):
     assert proc.returncode == 0, f"{command!r} failed:\n{proc.stderr[-2000:]}"
     assert "Traceback" not in proc.stderr
     for token in argv:  # every output file the command names was written
-        if token.endswith((".json", ".png", ".obj", ".csv", ".fold")) and not token.startswith("-"):
+        if token.endswith((".json", ".png", ".obj", ".csv", ".fold", ".html", ".jsonl", ".tex"))\
+                and not token.startswith("-"):
             path = tmp_path / token.split("=")[-1]
             assert path.exists() and path.stat().st_size > 0, f"{command!r} did not write {token}"

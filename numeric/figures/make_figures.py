@@ -3,7 +3,12 @@
 * ``loop_fig2d.png``   -- loop functions of the 3x3 pattern (side pi/3, K = 1, k = 0.4) and of
   its design compatible at cos(omega*) = 0, against the 45-degree line (main text Fig. 2(d));
 * ``pattern_5x5.png``, ``deploy_5x5_cos0.png`` -- a 5x5 pattern and its relaxed deployment;
-* ``energy_fig3a.png`` -- multispring energy of 5x5 shells for K = 1, 0.7, 0.4, 0 (Fig. 3(a)).
+* ``energy_fig3a.png`` -- multispring energy of 5x5 shells for K = 1, 0.7, 0.4, 0 (Fig. 3(a));
+* ``combined_3x3.png`` -- the 3x3 pattern designed compatible at cos(omega*) = 0: pattern,
+  shell deployed at cos(omega) = 0 and loop function side by side (Fig. 2(b)-(d)).
+
+Shells are drawn with equal axes, seen from outside along their mean outward normal, the
+sphere faint behind them and open hinges in red (:func:`numeric.exports.export.draw_shell`).
 
 The figures are written to ``--out DIR`` (default: the folder of this module, i.e. the
 README figures of a source checkout); ``--only NAME ...`` makes a subset.  Works from an
@@ -20,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["main", "loop_figure", "FIGURES", "HERE"]
+__all__ = ["main", "loop_figure", "combined_3x3", "FIGURES", "HERE"]
 
 HERE = Path(__file__).resolve().parent
 
@@ -30,38 +35,53 @@ FIGURES = {
     "pattern": "pattern_5x5.png",
     "deploy": "deploy_5x5_cos0.png",
     "energy": "energy_fig3a.png",
+    "combined": "combined_3x3.png",
 }
 
 
 def loop_figure(path=HERE / FIGURES["loop"]):
     """Loop functions g(x) of the 3x3 pattern and of its design at cos(omega*) = 0 with
     their compatible states (main text Fig. 2(d), eq:sp-comp) as a PNG at ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     from numeric.patterns.pattern import Tessellation
 
     base = Tessellation.square(3, 3, side=np.pi / 3, K=1, kb=0.4)
     designed = base.design(0.0).tess
-    fig, ax = plt.subplots(figsize=(4.6, 4.2))
-    for tess, label in ((base, "k = 0.4"), (designed, "designed, cos ω* = 0")):
+    fig = Figure(figsize=(4.6, 4.4))
+    ax = fig.add_subplot(111)
+    for tess, label, colour in ((base, "k = 0.4", "C0"),
+                                (designed, "designed, cos ω* = 0", "C1")):
         loop = tess.loop()
-        lo, hi = loop.domain()
+        lo, hi = (float(t) for t in loop.domain())
         x = np.linspace(lo, hi, 400)
-        ax.plot(x, loop(x), label=label)
-        for s in loop.compatible_states():
-            ax.plot([s], [s], "ko", ms=4)
+        ax.plot(x, loop(x), color=colour, lw=1.6, label=label)
+        states = [float(s) for s in loop.compatible_states()]
+        ax.plot(states, states, "o", color=colour, mec="k", ms=6, zorder=3, clip_on=False)
     ax.plot([-1, 1], [-1, 1], "k--", lw=0.8, label="g(x) = x")
-    ax.set_xlabel("x = cos β₁")
+    ax.set_xlim(-1, 1)
+    ax.set_ylim(-1, 1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x = cos ω")
     ax.set_ylabel("g(x)")
-    ax.set_title("3×3 loop functions (Fig. 2(d))")
-    ax.legend(fontsize=8)
+    ax.set_title("3×3 loop functions, compatible states (Fig. 2(d))", fontsize=10)
+    ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    fig.savefig(path, format="png", dpi=110)
     return path
+
+
+def combined_3x3(path=HERE / FIGURES["combined"]):
+    """The 3x3 pattern (side pi/3, K = 1, k = 0.4) designed compatible at cos(omega*) = 0:
+    pattern, shell deployed at cos(omega) = 0 and loop function (main text Fig. 2(b)-(d),
+    eq:supp-sp-opt-loop) as a PNG at ``path``."""
+    from numeric.exports.export import combined_figure
+    from numeric.patterns.pattern import Tessellation
+
+    designed = Tessellation.square(3, 3, side=np.pi / 3, K=1, kb=0.4).design(0.0).tess
+    return combined_figure(designed, 0.0, path,
+                           title="3×3 pattern (side π/3, K = 1) designed compatible at "
+                                 "cos ω* = 0")
 
 
 def _make(name, out):
@@ -70,6 +90,9 @@ def _make(name, out):
     path = str(out / FIGURES[name])
     if name == "loop":
         loop_figure(path)
+        return 0
+    if name == "combined":
+        combined_3x3(path)
         return 0
     if name == "pattern":
         return pattern_cli.main(["pattern", "--M", "5", "--N", "5", "--side", "pi/3", "--kb",

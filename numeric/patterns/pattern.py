@@ -107,6 +107,25 @@ class Tessellation(SquarePattern):
 
         return plot(self.corners(), self.K, path, view=view, title=title)
 
+    def to_stl(self, thickness=0.0, path=None):
+        """The undeployed panels as ASCII STL text (:func:`numeric.exports.stl.to_stl`;
+        ``thickness > 0``: closed slabs), also written to ``path`` when given."""
+        from numeric.exports.stl import to_stl
+
+        return to_stl(self, thickness=thickness, path=path)
+
+    def _repr_png_(self):
+        """Notebook display: the pattern in its gnomonic chart (PNG bytes)."""
+        from numeric.exports.reprs import tessellation_png
+
+        return tessellation_png(self)
+
+    def _repr_html_(self):
+        """Notebook display: M, N, K, side, residual and the pattern plot."""
+        from numeric.exports.reprs import tessellation_html
+
+        return tessellation_html(self)
+
     def __repr__(self):
         return (f"Tessellation.square(M={self.M}, N={self.N}, side={self.side!r}, K={self.K!r}; "
                 f"residual={float(self.residual):.2e})")

@@ -157,6 +157,30 @@ class Configuration:
 
         return plot(self.corners, self.tess.K, path, view=view, title=title)
 
+    def to_stl(self, thickness=0.0, path=None):
+        """The deployed panels as ASCII STL text (:func:`numeric.exports.stl.to_stl`;
+        ``thickness > 0``: closed slabs), also written to ``path`` when given."""
+        from numeric.exports.stl import to_stl
+
+        return to_stl(self, thickness=thickness, path=path)
+
+    def _repr_png_(self):
+        """Notebook display: the shell seen from outside, open hinges red (PNG bytes)."""
+        from numeric.exports.reprs import configuration_png
+
+        return configuration_png(self)
+
+    def _repr_html_(self):
+        """Notebook display: M, N, K, side, cos(omega), largest hinge gap and the 3D view."""
+        from numeric.exports.reprs import configuration_html
+
+        return configuration_html(self)
+
+    def __repr__(self):
+        from numeric.exports.reprs import configuration_text
+
+        return configuration_text(self)
+
 
 def deploy(tess, cos_omega, dps=None):
     """The relaxed tessellation ``tess`` at ``cos(omega)`` (module docstring).

@@ -59,16 +59,18 @@ _ZERO = arb(0)
 
 
 class ArbBackend(Backend):
-    """Arb balls at ``prec`` bits (construct and use inside :func:`arb_precision`)."""
+    """Arb balls at ``prec`` bits (use inside :func:`arb_precision`; the constants are made
+    at ``prec`` whatever the current precision)."""
 
     name = "arb"
 
     def __init__(self, prec):
         self.precision = int(prec)
-        self.eps = arb(2) ** (-self.precision)
-        self.zero, self.one, self.two, self.half = arb(0), arb(1), arb(2), arb(1) / 2
-        self.inf = arb.pos_inf()
-        self.pi = arb.pi()
+        with arb_precision(self.precision):
+            self.eps = arb(2) ** (-self.precision)
+            self.zero, self.one, self.two, self.half = arb(0), arb(1), arb(2), arb(1) / 2
+            self.inf = arb.pos_inf()
+            self.pi = arb.pi()
         # the hot operations as the C methods themselves (no Python frame per call)
         self.sqrt, self.sin, self.cos = arb.sqrt, arb.sin, arb.cos
         self.isfinite, self.isnan = arb.is_finite, arb.is_nan

@@ -163,10 +163,9 @@ def _refine(H, B, N, digits):
 
 def _certify(loop, digits, prec, use_lemma, max_boxes):
     bk = arb_backend(prec)
-    cfs, tr = loop_arb_data(loop, bk)
+    cfs, tr, cr = loop_arb_data(loop, bk)
     H = _H(bk, cfs)
     zero = bk.zero
-    cr = tr - 1
     roots = []  # (t ball, uniqueness box in t (lo, hi) or None, how)
     # x = -1: exact root
     F0 = _k.chain_value(bk, cfs, zero)
@@ -279,6 +278,9 @@ def _exclude(H, bk, tr, roots, boxes, end_root, digits, use_lemma, max_boxes):
                 continue
             if B.contains(N) and not (end_root and b is tr):
                 Y = _refine(H, B, N, digits)
+                if not (Y > 0 and Y < tr):  # the clamped extension beyond t_r has no say
+                    raise _Undecided(f"a root at t = {Y.str(12, radius=True)} cannot be "
+                                     "separated from the domain end c_r")
                 roots.append((Y, (a, b), "interval Newton: N(B) inside B (found by the "
                               "exclusion)"))
                 continue

@@ -35,18 +35,25 @@ precision (at most ``MAX_DOUBLINGS`` times) until the radius meets ``digits``: r
 radius <= 10^-digits, or absolute radius <= 10^-(2 digits) for a value that is (nearly) zero.
 Otherwise (or for a point outside the domain, an interval that straddles a domain end, a
 branch that stays undecidable) a ``ValueError`` names the point and the precision reached.
-Interval input returns the first finite enclosure of the range (natural interval extension
-intersected with the centred form f(m) + f'(X) (X - m) where f' is available).
+Interval input returns the first finite enclosure of the range over X: for gbar, gbar', g,
+g' the hull of the values at the two ends of X, which is rigorous because these functions
+are monotone on the domain (gbar' = -w' < 0 and g' = prod w_i' > 0 since
+w' = G/D^2 with G a sum of positive terms, eq:supp-sp-dg; gbar'' = w'' >= 0 and g'' >= 0
+by the positive terms of eq:supp-sp-ddg, SM Sec. III); for gbar'' and g'' the natural
+interval extension, on bisected halves of X where X is too wide.  (The certified states use
+the centred form h(m) + h'(B)(B - m), :mod:`numeric.slits.certify_states`.)
+
+Not thread safe: python-flint's working precision is global to the process.
 """
 from __future__ import annotations
 
 import math
 from fractions import Fraction
 
-from flint import arb
+from flint import arb, ctx
 
 from numeric.input.numbers import exact_number, show_number
-from numeric.input.precision import check_dps
+from numeric.input.precision import MAX_DPS, check_dps
 from numeric.slits import kernel as _k
 from numeric.slits.backend import FLOAT64_SCALAR
 from numeric.slits.backend_arb import UndecidableBranch, arb_backend, arb_precision
@@ -62,6 +69,7 @@ MAX_DOUBLINGS = 5
 #: functions of one slit that :func:`enclose_slit` evaluates
 SLIT_NAMES = ("gbar", "gbar_prime", "gbar_second")
 _LOG2_10 = math.log2(10)
+_MINUS_ONE = arb(-1)
 
 
 class OutsideDomain(ValueError):
@@ -74,10 +82,14 @@ def start_bits(digits):
 
 
 def _digits(digits):
-    d = check_dps(digits, "digits")
+    """``digits`` checked: an integer from 1 to MAX_DPS (NumPy integers accepted)."""
+    try:
+        d = check_dps(digits, "digits")
+    except ValueError:
+        d = None
     if d is None:
-        raise ValueError("digits must be an integer from 1 to 100000 (certified digits), "
-                         "got None")
+        raise ValueError(f"digits must be an integer from 1 to {MAX_DPS} (certified digits), "
+                         f"got {digits!r}")
     return d
 
 
@@ -246,13 +258,16 @@ def accurate(r, digits):
 
 def _adaptive(evaluate, digits, interval, what):
     """Run ``evaluate(prec)`` at doubling precisions until the ball is accurate (points) or
-    finite (intervals)."""
+    finite (intervals); ``what()`` describes the call for the error message.  The global
+    ``flint.ctx.prec`` is set here and restored in a ``finally`` clause."""
     prec = start_bits(digits)
     reason = ""
+    last = prec
     for _ in range(MAX_DOUBLINGS + 1):
+        old = ctx.prec
         try:
-            with arb_precision(prec):
-                r = evaluate(prec)
+            ctx.prec = prec
+            r = evaluate(prec)
         except UndecidableBranch as err:
             reason = f" ({err})"
         else:
@@ -260,9 +275,11 @@ def _adaptive(evaluate, digits, interval, what):
                 return r
             reason = f" (ball {r.str(5, radius=True)})" if r.is_finite() else \
                 " (the enclosure is not finite)"
+        finally:
+            ctx.prec = old
         last = prec
         prec *= 2
-    raise ValueError(f"{what}: no enclosure to {digits} digits up to {last} bits of "
+    raise ValueError(f"{what()}: no enclosure to {digits} digits up to {last} bits of "
                      f"working precision{reason}")
 
 
@@ -300,10 +317,11 @@ def _slit_eval(bk, cf, X, order):
     return -r if order == 1 else r
 
 
-def _check_in(X, lo, hi, what):
+def _check_in(X, lo, hi, x):
     """X inside [lo, hi] for certain; OutsideDomain if certainly (partly) outside."""
     if X >= lo and X <= hi:
         return
+    what = f"x = {_show(x)}"
     if X < lo or X > hi:
         raise OutsideDomain(f"{what} outside the feasible domain")
     xl, xh = arb(X.lower()), arb(X.upper())
@@ -321,7 +339,7 @@ def enclose_slit(slit, name, x, digits=30):
     digits = _digits(digits)
     order = SLIT_NAMES.index(name)
     src, interval = _x_source(x, "x = cos(alpha)")
-    what = f"{name} of {slit!r} at x = {_show(x)}"
+    what = lambda: f"{name} of {slit!r} at x = {_show(x)}"  # noqa: E731
 
     def evaluate(prec):
         bk = arb_backend(prec)
@@ -329,9 +347,10 @@ def enclose_slit(slit, name, x, digits=30):
         X = src()
         lo = 1 - cf.U  # far end x_lo of the slit domain
         try:
-            _check_in(X, lo, bk.one, f"x = {_show(x)}")
+            _check_in(X, lo, bk.one, x)
         except OutsideDomain as err:
-            raise OutsideDomain(f"{err}: [{lo.str(12)}, 1] of {slit!r}") from None
+            raise OutsideDomain(f"{err}: [{lo.str(12, radius=False)}, 1] of {slit!r}") \
+                from None
         if not interval:
             r = _slit_eval(bk, cf, X, order)
             if order and not r.is_finite() and _at_exact_end(bk, cf, X):
@@ -357,12 +376,14 @@ def _show(x):
 
 # ------------------------------------------------------------------ loop
 def loop_arb_data(loop, bk):
-    """(coefficients C4 first, ball of t_r = c_r + 1) of ``loop`` at ``bk`` (cached)."""
+    """(coefficients C4 first, ball of t_r = c_r + 1, ball of c_r) of ``loop`` at ``bk``
+    (cached per precision on the loop)."""
     key = ("arb", bk.precision)
     hit = loop._cache.get(key)
     if hit is None:
         cfs = [slit_arb_coefficients(s, bk) for s in loop.slits[::-1]]
-        hit = loop._cache[key] = (cfs, _arb_tr(bk, cfs, loop._cf_float))
+        tr = _arb_tr(bk, cfs, loop._cf_float)
+        hit = loop._cache[key] = (cfs, tr, tr - 1)
     return hit
 
 
@@ -444,17 +465,17 @@ def enclose_loop(loop, x, digits=30, order=0):
     order = int(order)
     digits = _digits(digits)
     src, interval = _x_source(x, "x = cos(beta_1)")
-    what = f"order-{order} loop value of {loop!r} at x = {_show(x)}"
+    what = lambda: f"order-{order} loop value of {loop!r} at x = {_show(x)}"  # noqa: E731
 
     def evaluate(prec):
         bk = arb_backend(prec)
-        cfs, tr = loop_arb_data(loop, bk)
+        cfs, tr, cr = loop_arb_data(loop, bk)
         X = src()
-        cr = tr - 1
         try:
-            _check_in(X, -bk.one, cr, f"x = {_show(x)}")
+            _check_in(X, _MINUS_ONE, cr, x)
         except OutsideDomain as err:
-            raise OutsideDomain(f"{err}: [-1, c_r = {cr.str(12)}] of the loop") from None
+            raise OutsideDomain(f"{err}: [-1, c_r = {cr.str(12, radius=False)}] of the "
+                                "loop") from None
         if not interval:
             return _loop_eval(bk, cfs, X, order)
         # g is increasing (g' = prod w_i' > 0) and g' increasing (g'' >= 0, convexity)

@@ -49,6 +49,10 @@ The formulas are those of :mod:`numeric.slits.kernel` (``chain_*``), evaluated b
 backends of :mod:`numeric.slits.backend`: numpy arrays in chunks of ``_CHUNK`` points (cache
 sized), Python floats for scalars, mpmath for ``dps``.
 
+Certified numerics: :meth:`Loop.enclose` (a ball containing g, g' or g'' at an exact point,
+:mod:`numeric.slits.enclose`) and ``compatible_states(certify=True)`` (balls each holding
+exactly one root, the rest of the domain proved root-free, :mod:`numeric.slits.certify_states`).
+
 The planar loop of four parallelograms (K = 0, a_i = c_i, b_i = d_i) is the identity
 (eq:sp-para-loop with P = Q): every state is compatible (``is_floppy``), and
 :meth:`Loop.compatible_states` raises :class:`FloppyLoopError`.

@@ -93,8 +93,12 @@ Input lengths and K are stored exactly (floats as their exact binary value, stri
 by the safe grammar of :mod:`numeric.input.parse`, SymPy numbers kept symbolic and evaluated
 at each precision).
 
+Certified values: :meth:`Slit.enclose` returns a python-flint ``arb`` ball proved to contain
+the exact value (the same kernel in ball arithmetic, :mod:`numeric.slits.enclose`).
+
 Layout: the formulas live once in :mod:`numeric.slits.kernel`, written against the backends of
-:mod:`numeric.slits.backend` (float64 arrays, float64 scalars, mpmath); the coefficients are
+:mod:`numeric.slits.backend` (float64 arrays, float64 scalars, mpmath) and
+:mod:`numeric.slits.backend_arb` (Arb balls); the coefficients are
 transcribed once in :mod:`numeric.slits.coefficients`; this module validates input, chooses
 the backend and rounds results.  Vectorised float64 input runs in chunks of ``_CHUNK``
 points.  Closure a + b = c + d is checked exactly; a float slit that closes only up to
@@ -485,8 +489,10 @@ class Slit:
         10^-2digits near 0); an ``arb`` x of positive radius gives an enclosure of the range
         over that interval.  Ball arithmetic on the kernel formulas with coefficients enclosed
         from the exact sides; what is rigorous: :mod:`numeric.slits.enclose`.  ``ValueError``
-        outside the domain, for an interval straddling its end, or when ``digits`` are not
-        reached (the message names the point and the precision)."""
+        outside the domain (a float is its exact value: the float end of :meth:`domain` may
+        lie just outside), for an interval straddling its end, for a derivative at the exact
+        end alpha = pi (infinite), or when ``digits`` are not reached (the message names the
+        point and the precision)."""
         from numeric.slits.enclose import enclose_slit
 
         return enclose_slit(self, name, x, digits)

@@ -8,7 +8,12 @@ second compatible state, so the whole feasible domain [-1, c_r] is exercised; eq
 * ``float64 vector`` -- :class:`numeric.slits.loop.Loop` on a numpy array of 10**6 points
   (quick: 10**4), time per element;
 * ``float64 scalar`` -- one Python float at a time;
-* ``mpmath`` at 15, 30, 50, 100, 300 and 1000 digits (``dps``; quick: 15 and 50).
+* ``mpmath`` at 15, 30, 50, 100, 300 and 1000 digits (``dps``; quick: 15 and 50);
+* ``arb certified`` at 15, 50, 300 and 1000 digits (quick: 15 and 50) --
+  :meth:`numeric.slits.loop.Loop.enclose`: one certified ball per point (python-flint Arb,
+  adaptive precision), time per ball; its "digits" are ``-log10`` of the worst relative
+  radius achieved (radius / max(|g|, 10^-digits)), a proved bound, not an error measured
+  against the reference (``max error`` shows the worst radius).
 
 "Digits achieved" is ``-log10`` of the worst absolute error (|g| <= 1) on a subset of the
 points against the *independent* reference (:mod:`numeric.slits.reference`: the void built
@@ -36,7 +41,7 @@ from numeric.tools.bench_timing import fmt_time, fmt_timing, machine_info, per_u
 
 __all__ = ["collect", "format_report", "loop_rows", "machine_info", "format_loop_table",
            "format_generic_table", "BENCH_SLITS", "BENCH_K", "MP_DIGITS", "QUICK_MP_DIGITS",
-           "CORNER", "OPTIONAL_GROUPS"]
+           "CERT_DIGITS", "QUICK_CERT_DIGITS", "certified_rows", "CORNER", "OPTIONAL_GROUPS"]
 
 #: The benchmark loop (slits C1..C4 as (a, b, c, d), a + b = c + d exactly in binary).
 #: Each slit is a perturbed parallelogram; the loop has the compatible states -1 and one
@@ -51,6 +56,8 @@ BENCH_K = 1.0
 
 MP_DIGITS = (15, 30, 50, 100, 300, 1000)
 QUICK_MP_DIGITS = (15, 50)
+CERT_DIGITS = (15, 50, 300, 1000)
+QUICK_CERT_DIGITS = (15, 50)
 
 
 def _loop():
@@ -157,6 +164,48 @@ def loop_rows(quick=False, progress=None):
     return rows, meta
 
 
+def _radius_digits(balls, xs, digits, cr):
+    """(digits over all points, over the points away from c_r, worst radius as text): digits
+    = -log10 of the worst radius / max(|mid|, 10^-digits)."""
+    floor = mpmath.mpf(10) ** -digits
+    worst = {"all": mpmath.mpf(0), "interior": mpmath.mpf(0)}
+    worst_rad = mpmath.mpf(0)
+    with mpmath.workdps(30):
+        for b, x in zip(balls, xs):
+            rad, mid = mpmath.mpf(b.rad()), abs(mpmath.mpf(b.mid()))
+            rel = rad / max(mid, floor)
+            worst_rad = max(worst_rad, rad)
+            worst["all"] = max(worst["all"], rel)
+            if (cr - x) >= CORNER * (cr + 1):
+                worst["interior"] = max(worst["interior"], rel)
+
+        def dig(e):
+            return 2.0 * digits if e == 0 else -float(mpmath.log10(e))
+        return dig(worst["all"]), dig(worst["interior"]), mpmath.nstr(worst_rad, 3)
+
+
+def certified_rows(quick=False, progress=None, repeats=None, budget=None):
+    """Certified loop evaluations (:meth:`numeric.slits.loop.Loop.enclose`) at
+    ``CERT_DIGITS`` (quick: ``QUICK_CERT_DIGITS``): rows of the loop table, mode
+    ``arb certified``; ``digits`` from the radii achieved (:func:`_radius_digits`)."""
+    loop = _loop()
+    cr = float(loop.domain()[1])
+    if repeats is None:
+        repeats, budget = (3, 0.5) if quick else (5, 5.0)
+    rows = []
+    for digits in (QUICK_CERT_DIGITS if quick else CERT_DIGITS):
+        n_c = max(50, int((1000 if quick else 10000) / (1 + digits / 30)))
+        xs_c = [float(v) for v in _points(cr, n_c)]
+        loop.enclose(xs_c[0], digits)  # coefficients and c_r at this precision, untimed
+        st, balls = timed(lambda xs=xs_c, d=digits: [loop.enclose(x, d) for x in xs],
+                          repeats, budget)
+        rows.append(_mode_row("arb certified", digits, n_c, st,
+                              _radius_digits(balls, xs_c, digits, cr)))
+        if progress:
+            progress(rows[-1])
+    return rows
+
+
 def format_loop_table(rows):
     """The loop table: mode, digits (all / interior), worst error, wall time per evaluation
     as median [min-max] x repeats, median process CPU time per evaluation, evaluations per
@@ -235,13 +284,15 @@ _GROUPS = {"pattern": bench_pattern, "energy": bench_energy}
 def collect(quick=False, progress=None):
     """Run every benchmark and return the whole report (JSON-able): ``machine``
     (:func:`numeric.tools.bench_timing.machine_info`), ``quick``, ``loop`` (``meta``, ``rows``),
-    ``pattern`` and ``energy`` (lists of rows; ``{"error": ...}`` if a group raised).
+    ``pattern`` and ``energy`` (lists of rows; ``{"error": ...}`` if a group raised); the
+    certified rows are ``loop["certified"]`` (printed in the loop table).
     ``progress(i, n, label)`` is called after each loop mode and each group."""
     if not isinstance(quick, bool):
         raise ValueError(f"quick must be True or False, got {quick!r}")
     if progress is not None and not callable(progress):
         raise ValueError("progress must be None or a callable progress(i, n, label)")
-    n = 2 + len(QUICK_MP_DIGITS if quick else MP_DIGITS) + len(OPTIONAL_GROUPS)
+    n = 2 + len(QUICK_MP_DIGITS if quick else MP_DIGITS) + len(OPTIONAL_GROUPS) + \
+        len(QUICK_CERT_DIGITS if quick else CERT_DIGITS)
     done = [0]
 
     def step(label):
@@ -253,6 +304,11 @@ def collect(quick=False, progress=None):
     rows, meta = loop_rows(quick, lambda row: step(
         row["mode"] + ("" if row["dps"] is None else f" {row['dps']}")))
     report["loop"] = {"meta": meta, "rows": rows}
+    try:
+        report["loop"]["certified"] = certified_rows(quick, lambda row: step(
+            f"{row['mode']} {row['dps']}"))
+    except Exception as exc:  # noqa: BLE001 -- a failing group is reported, not fatal
+        report["loop"]["certified"] = {"error": f"{type(exc).__name__}: {exc}"}
     for name, _ in OPTIONAL_GROUPS:
         try:
             report[name] = list(_GROUPS[name].rows(quick))
@@ -276,6 +332,11 @@ def _machine_lines(info):
             "time (cpu), which a loaded machine inflates less; never asserted"]
 
 
+def _certified(report):
+    rows = report["loop"].get("certified")
+    return rows if isinstance(rows, list) else []
+
+
 def format_report(report):
     """The text ``sqk bench`` prints for a :func:`collect` report."""
     meta = report["loop"]["meta"]
@@ -290,7 +351,12 @@ def format_report(report):
               f"(closest to c_r: {meta['closest_to_c_r']:.1e});",
               f"interior: the same without points within {CORNER:g} (relative) of c_r, where g "
               "has a square-root branch point", "",
-              format_loop_table(report["loop"]["rows"])]
+              format_loop_table(report["loop"]["rows"] + _certified(report))]
+    if _certified(report):
+        lines.append("arb certified: Loop.enclose, a ball proved to contain g(x); digits = "
+                     "-log10(worst radius/|g|), max error = worst radius (a bound)")
+    elif isinstance(report["loop"].get("certified"), dict):
+        lines.append(f"arb certified rows failed: {report['loop']['certified']['error']}")
     notes = {
         "pattern": ["sparse Newton and dense baseline: the same equations from the same start "
                     "(the K = 0 solution); speedup = median dense / median sparse "

@@ -10,15 +10,19 @@ and t1..t4 as printed in eq:supp-sp-tfi.  :func:`certify_convexity` covers a 4-D
 (F, L, th1, th2) by sub-boxes, found by adaptive bisection, each with a verdict that python-flint
 ``arb`` balls establish:
 
+Every verdict is about the box's points with L - F >= margin (so L >= F_lo + margin: the
+lower L end used is max(L_lo, F_lo + margin)):
+
 * ``"positive"``: lower bounds of N and of D over the box are > 0;
 * ``"excluded"``: either L - F <= margin everywhere in the box (a thin slit, outside the
   certified domain), or no point of the box is a convex void: the criterion of the convexity
   domain, G = tan F cos L (k2 sin th1 - k1 sin th2) - sin L |sin(th1 - th2)| > 0, fails
   everywhere (G's upper bound is <= 0);
-* ``"boundary"``: the box meets the boundary G = 0 of the convex voids, where D -> 0 and no
-  box is "positive"; N > 0 is certified on the whole box and D > 0 at its convex points follows
-  from the exact factorisation D = cos^2 F (M - sin L |S12|)(M + sin L |S12|),
-  M = tan F cos L (k2 sin th1 - k1 sin th2) > 0 (expand: sin^2 F = tan^2 F cos^2 F).
+* ``"boundary"``: the box may meet the boundary G = 0 of the convex voids (G's enclosure
+  contains 0, and G varies by at most ``boundary_tol`` over the box), where D -> 0 and no box
+  can be "positive"; N > 0 is certified on the whole box, and D > 0 at its convex points
+  follows from the exact factorisation D = cos^2 F (M - sin L |S12|)(M + sin L |S12|),
+  M = tan F cos L (k2 sin th1 - k1 sin th2) > 0 (expand, with sin F = tan F cos F).
 
 Enclosures.  N and D are affine in u = sin^2 L, which is increasing in L on [0, pi/2], so their
 extremes over an L-interval are at its two ends; at each end the enclosure over (F, th1, th2)
@@ -30,8 +34,11 @@ The certificate (a JSON-ready dict, see :func:`certify_convexity`) is re-checked
 checker ``python -m proofs.certificate check FILE``, which recomputes every verdict with its
 own transcription and checks the exact cover of the domain.  Command line::
 
+    sqk certify convexity --out cert.json            # DEFAULT_DOMAIN, about a minute
+    sqk certify convexity --tiny --out tiny.json     # TINY_DOMAIN, under a second
     sqk certify convexity --box F=0.05:0.5,L=0.06:pi/2-0.05,th1=0.05:pi-0.05,th2=-pi+0.05:-0.05 \\
-        --out cert.json
+        --out full.json                             # FULL_DOMAIN: far longer (see EDGES)
+    python -m proofs.certificate check cert.json
 """
 from __future__ import annotations
 
@@ -44,10 +51,12 @@ from fractions import Fraction
 import flint
 from flint import arb
 
+from numeric.input.numbers import real_input_float
 from numeric.input.parse import ExpressionError, parse_number
 
 __all__ = ["certify_convexity", "parse_box", "main", "NAMES", "FULL_DOMAIN", "DEFAULT_DOMAIN",
-           "TINY_DOMAIN", "DEFAULT_MARGIN", "EDGES", "PREC", "build_parser"]
+           "TINY_DOMAIN", "FULL_BOX", "DEFAULT_BOX", "DEFAULT_MARGIN", "BOUNDARY_TOL", "EDGES", "VERDICTS", "PREC",
+           "build_parser", "check_domain", "evaluate_box"]
 
 #: the coordinates of a box, in this order
 NAMES = ("F", "L", "th1", "th2")
@@ -56,27 +65,39 @@ PREC = 64
 #: points with L - F <= DEFAULT_MARGIN (thin slits, the edge L -> F) are outside the domain
 DEFAULT_MARGIN = 0.01
 #: a box that may meet G = 0 becomes "boundary" once G varies by at most this over it
-BOUNDARY_TOL = 0.02
+BOUNDARY_TOL = 0.1
 #: the lemma's domain away from its degenerate edges
 FULL_DOMAIN = {"F": (0.05, 0.5), "L": (0.06, math.pi / 2 - 0.05),
                "th1": (0.05, math.pi - 0.05), "th2": (-math.pi + 0.05, -0.05)}
-#: the default box of the command line (certified in about a minute)
-DEFAULT_DOMAIN = {"F": (0.2, 0.5), "L": (0.3, 1.2), "th1": (0.3, math.pi - 0.3),
-                  "th2": (-math.pi + 0.3, -0.3)}
+#: the default box of the command line (certified in about a minute; away from L -> F)
+DEFAULT_DOMAIN = {"F": (0.2, 0.4), "L": (0.6, 1.2), "th1": (0.5, math.pi - 0.5),
+                  "th2": (-math.pi + 0.5, -0.5)}
+#: FULL_DOMAIN and DEFAULT_DOMAIN as --box text
+FULL_BOX = "F=0.05:0.5,L=0.06:pi/2-0.05,th1=0.05:pi-0.05,th2=-pi+0.05:-0.05"
+DEFAULT_BOX = "F=0.2:0.4,L=0.6:1.2,th1=0.5:pi-0.5,th2=-pi+0.5:-0.5"
 #: a box certified in a few seconds (tests, CI)
 TINY_DOMAIN = {"F": (0.3, 0.4), "L": (0.6, 0.9), "th1": (1.0, 1.6), "th2": (-2.2, -1.4)}
 
+#: what each verdict of a certificate asserts (written into the certificate)
+VERDICTS = {
+    "positive": "N > 0 and D > 0 at the box's points with L - F >= margin (ball bounds at "
+                "L = max(L_lo, F_lo + margin) and L = L_hi)",
+    "excluded": "L - F <= margin on the whole box (outside the domain), or G <= 0 at its points "
+                "with L - F >= margin (no convex void; G is largest at the lowest L)",
+    "boundary": "N > 0 and M = tan F cos L m > 0 at the box's points with L - F >= margin; D > 0 "
+                "at its convex points (G > 0) by D = cos^2F (M - sin L |S12|)(M + sin L |S12|)",
+}
+
 EDGES = (
-    "Excluded edges (each makes a factor of N or D vanish, so bisection cannot converge there): "
-    "F -> 0 (t1, t3 and N(L=F) carry sin^2 F), L -> F (thin slits: N(L=F) = 4 sin^2F s1^2 s2^2 "
-    "[...] is small and points L < F, outside the lemma, have N < 0 nearby; the domain keeps "
-    "L - F > margin, boxes with L - F <= margin everywhere are excluded), L -> pi/2 together "
-    "with th1 - th2 -> pi (there t2 -> 0 and N -> t2 = 0; the domain keeps L bounded below "
-    "pi/2), th1 -> 0, pi and th2 -> 0, -pi (s1 s2 -> 0: N(L=F) -> 0).  The face th1 - th2 = pi "
-    "itself is not degenerate (t2 = t4 = 0 but N = t1 cos^2 L > 0, D = t3 cos^2 L > 0).  The "
-    "boundary G = 0 of the convex voids (D = 0 there) is not an edge of the domain: boxes that "
-    "meet it have verdict 'boundary' (N > 0 on the box; D > 0 on its convex points by the "
-    "factorisation D = cos^2F (M - sin L |S12|)(M + sin L |S12|), M > 0).")
+    "Excluded edges (a factor of N or D vanishes there, so bisection cannot converge): F -> 0 "
+    "(t1, t3, N(L=F) carry sin^2 F); L -> F (thin slits: N(L=F) = 4 sin^2F s1^2 s2^2 [...] and "
+    "points L < F, outside the lemma, have N < 0 nearby; points with L - F <= margin are outside "
+    "the domain and every verdict is about L >= F_lo + margin); L -> pi/2 with th1 - th2 -> pi "
+    "(t2 -> 0, N -> t2); th1 -> 0, pi and th2 -> 0, -pi (s1 s2 -> 0, N(L=F) -> 0).  The face "
+    "th1 - th2 = pi is not degenerate (t2 = t4 = 0, N = t1 cos^2 L > 0, D = t3 cos^2 L > 0).  "
+    "The boundary G = 0 of the convex voids (D = 0 there) is not an edge: boxes that may meet it "
+    "are 'boundary' (N > 0; D > 0 at convex points by D = cos^2F (M - sin L |S12|)(M + sin L "
+    "|S12|), M > 0).")
 
 
 @contextmanager
@@ -110,11 +131,8 @@ class _Jet:
     def __neg__(self):
         return _Jet(-self.v, [-a for a in self.d])
 
-    def __sub__(self, o):
-        return self + (-o)
-
-    def __rsub__(self, o):
-        return (-self) + o
+    __sub__ = lambda self, o: self + (-o)      # noqa: E731
+    __rsub__ = lambda self, o: (-self) + o     # noqa: E731
 
     def __mul__(self, o):
         if isinstance(o, _Jet):
@@ -132,10 +150,7 @@ class _Jet:
 
 def _sq_ball(x):
     """x^2 for a ball, tight also when the ball contains 0."""
-    if x.contains(0) and not x.is_exact():
-        u = x.abs_upper()
-        return arb(0).union(u * u)
-    return x * x
+    return arb(0).union(x.abs_upper() ** 2) if x.contains(0) and not x.is_exact() else x * x
 
 
 def _sq(x):
@@ -153,18 +168,7 @@ def _sqrt(x):
 
 def _abs_ball(x):
     """|x| for a ball, tight also when the ball contains 0."""
-    if x > 0:
-        return x
-    if x < 0:
-        return -x
-    return arb(0).union(x.abs_upper())
-
-
-def _hull(*balls):
-    out = balls[0]
-    for b in balls[1:]:
-        out = out.union(b)
-    return out
+    return x if x > 0 else -x if x < 0 else arb(0).union(x.abs_upper())
 
 
 def _sin_cos(lo, hi):
@@ -174,7 +178,7 @@ def _sin_cos(lo, hi):
         return lo.sin_cos()
     s_lo, c_lo = lo.sin_cos()
     s_hi, c_hi = hi.sin_cos()
-    s, c = _hull(s_lo, s_hi), _hull(c_lo, c_hi)
+    s, c = s_lo.union(s_hi), c_lo.union(c_hi)
     half = arb.pi() / 2
     k0 = math.floor(float(lo.mid()) / (math.pi / 2)) - 1
     for k in range(k0, math.ceil(float(hi.mid()) / (math.pi / 2)) + 2):
@@ -194,7 +198,7 @@ def _quantities(box, jets):
     k^f_j = sqrt(cos^2 th_j + sin^2 th_j / cos^2 F), as printed."""
     (f0, f1), (a0, a1), (b0, b1) = box
     sF, cF = _sin_cos(arb(f0), arb(f1))
-    tF = _hull(arb(f0).tan(), arb(f1).tan())      # tan is increasing on (0, pi/2)
+    tF = arb(f0).tan().union(arb(f1).tan())      # tan is increasing on (0, pi/2)
     s1, c1 = _sin_cos(arb(a0), arb(a1))
     s2, c2 = _sin_cos(arb(b0), arb(b1))
     S12, C12 = _sin_cos(arb(a0) - arb(b1), arb(a1) - arb(b0))
@@ -223,8 +227,7 @@ def _ball(lo, hi):
 
 def _centre(lo, hi):
     """A float inside [lo, hi]: the rounded midpoint."""
-    m = lo + (hi - lo) / 2
-    return m if lo <= m <= hi else lo
+    return lo + (hi - lo) / 2 if lo <= lo + (hi - lo) / 2 <= hi else lo
 
 
 def _mean_value(jet, centre, dx):
@@ -235,13 +238,19 @@ def _mean_value(jet, centre, dx):
     return enc.intersection(jet.v)
 
 
-def _widths(jet, r):
-    return [(abs(float(g.mid())) + float(g.rad())) * ri for g, ri in zip(jet.d, r)]
+def _lower_L(box, margin):
+    """The lower L end that matters: max(L_lo, F_lo + margin) as a ball (points of the box with
+    a smaller L have L - F < margin: outside the domain)."""
+    if margin is None or Fraction(box["F"][0]) + Fraction(margin) <= Fraction(box["L"][0]):
+        return arb(box["L"][0])
+    return arb(box["F"][0]) + arb(margin)
 
 
-def evaluate_box(box):
+def evaluate_box(box, margin=None):
     """Ball enclosures over ``box`` ({name: (lo, hi)} of floats, names :data:`NAMES`).
 
+    With ``margin``, L_lo is raised to F_lo + margin where that is larger (only points with
+    L - F < margin are dropped).
     Keys: ``N_lo, N_hi, D_lo, D_hi`` (N, D over (F, th1, th2) at L = L_lo, L_hi; N and D are
     affine in sin^2 L, so their range over the box is spanned by these), ``G_lo, G_hi`` (the
     convexity function G, decreasing in L: its largest and smallest values are at L_lo, L_hi),
@@ -256,15 +265,16 @@ def evaluate_box(box):
         qj = _quantities(ivs, jets=True)
         qc = _quantities([(v, v) for v in c], jets=False)
         out = {}
-        for key, Lv in (("lo", box["L"][0]), ("hi", box["L"][1])):
-            sl, cl = arb(Lv).sin_cos()
+        for key, Lv in (("lo", _lower_L(box, margin)), ("hi", arb(box["L"][1]))):
+            sl, cl = Lv.sin_cos()
             sl2, cl2 = sl * sl, cl * cl
             for name, (a, b) in (("N", ("t1", "t2")), ("D", ("t3", "t4"))):
                 jet = qj[a] * cl2 + qj[b] * sl2
                 centre = qc[a] * cl2 + qc[b] * sl2
                 out[f"{name}_{key}"] = _mean_value(jet, centre, dx)
                 out[f"{name}c_{key}"] = float(centre.mid())
-                out[f"w{name}_{key}"] = _widths(jet, r)
+                out[f"w{name}_{key}"] = [(abs(float(g.mid())) + float(g.rad())) * ri
+                                         for g, ri in zip(jet.d, r)]
             out[f"G_{key}"] = _convexity(qj, qc, sl, cl, dx)
             if key == "hi":
                 out["M"] = qj["tF"].v * cl * qj["m"].v
@@ -296,9 +306,7 @@ def _negative_or_zero(x):
     return x <= 0 and -x.upper() >= 1e-12 * (abs(x.mid()) + x.rad())
 
 
-def _lower(x):
-    """A float <= the ball's lower end."""
-    return math.nextafter(float(x.lower()), -math.inf)
+_lower = lambda x: math.nextafter(float(x.lower()), -math.inf)   # noqa: E731 (a float bound)
 
 
 def _thin(box, margin):
@@ -306,27 +314,26 @@ def _thin(box, margin):
     return Fraction(box["L"][1]) - Fraction(box["F"][0]) <= Fraction(margin)
 
 
-def _meets_thin(box, margin):
+def _meets_thin(box, margin):   # some point of the box has L - F <= margin
     return Fraction(box["L"][0]) - Fraction(box["F"][1]) <= Fraction(margin)
 
 
 def _decide(box, margin, boundary_tol):
     """(verdict, record) for a box, or (None, split coordinate)."""
     if _thin(box, margin):
-        return "excluded", {"reason": f"thin slit: L - F <= {margin!r} on the box"}
-    e = evaluate_box(box)
+        return "excluded", {"reason": "thin slit"}
+    e = evaluate_box(box, margin)
     n_lo, d_lo = (e["N_lo"], e["N_hi"]), (e["D_lo"], e["D_hi"])
     n_ok = all(_positive(x) for x in n_lo)
     if n_ok and all(_positive(x) for x in d_lo):
         return "positive", {"N_lower": min(map(_lower, n_lo)), "D_lower": min(map(_lower, d_lo)),
-                            "reason": "N > 0 and D > 0 (ball bounds)"}
+                            "reason": "N > 0, D > 0"}
     if _negative_or_zero(e["G_lo"]):
-        return "excluded", {"reason": "not a convex void: G <= 0 on the box"}
+        return "excluded", {"reason": "not convex"}
     g_range = float(e["G_lo"].upper()) - float(e["G_hi"].lower())
     if n_ok and _positive(e["M"]) and not e["G_hi"] > 0 and g_range <= boundary_tol:
         return "boundary", {"N_lower": min(map(_lower, n_lo)),
-                            "reason": "meets G = 0: N > 0 on the box, D > 0 at its convex points "
-                                      "(D = cos^2F (M - sin L |S12|)(M + sin L |S12|), M > 0)"}
+                            "reason": "N > 0, M > 0"}
     return None, _split_axis(box, e, n_ok, margin)
 
 
@@ -338,16 +345,19 @@ def _split_axis(box, e, n_ok, margin):
     scores = {"F": w[0], "th1": w[1], "th2": w[2], "L": 0.0}
     if n_ok:   # D (convexity) fails: D and G also vary along L
         scores["L"] = abs(e["Dc_lo"] - e["Dc_hi"]) / 2
-    if _meets_thin(box, margin):   # the box crosses L - F = margin: cut it down along F or L
-        wf, wl = box["F"][1] - box["F"][0], box["L"][1] - box["L"][0]
-        key = "L" if wl >= wf else "F"
+    wf, wl = box["F"][1] - box["F"][0], box["L"][1] - box["L"][0]
+    if _meets_thin(box, margin) and wf > margin / 2:
+        # the box crosses L - F = margin and is wide in F: its lowest L, F_lo + margin, is far
+        # below the slit line at F_hi; cut it down along F or L
+        key = "L" if wl >= SLIT_SPLIT * wf else "F"
         scores[key] = max(scores[key], max(scores.values()) * 1.01 + 1e-300)
-    if not all(math.isfinite(v) for v in scores.values()):   # no usable enclosure yet
-        dom = _DOMAIN_WIDTH
-        return max(NAMES, key=lambda n: (box[n][1] - box[n][0]) / dom[n])
+    if not all(math.isfinite(v) for v in scores.values()):   # no usable enclosure: widest scaled
+        return max(NAMES, key=lambda n: (box[n][1] - box[n][0]) / _DOMAIN_WIDTH[n])
     return max(scores, key=scores.get)
 
 
+#: a box crossing L - F = margin is cut along L when L is this many times wider than F
+SLIT_SPLIT = 4.0
 #: widths that scale the coordinates when no enclosure guides the split (widest scaled)
 _DOMAIN_WIDTH = {n: FULL_DOMAIN[n][1] - FULL_DOMAIN[n][0] for n in NAMES}
 
@@ -369,20 +379,28 @@ def _volume(box):
     return v
 
 
+_RANGES = {"F": "(0, pi/2)", "L": "(0, pi/2)", "th1": "(0, pi)", "th2": "(-pi, 0)"}
+
+
+def _margin(margin):
+    m = _float(margin, "margin (minimum of L - F)", "[0, pi/2)")
+    if not 0 <= m < math.pi / 2:
+        raise ValueError(f"margin (minimum of L - F) must lie in [0, pi/2), got {margin!r}")
+    return m
+
+
 def check_domain(box, margin=DEFAULT_MARGIN):
     """The domain as {name: (lo, hi)} of floats; ValueError unless it lies inside the lemma's
     hypotheses: 0 < F, L < pi/2, th1 in (0, pi), th2 in (-pi, 0), lo < hi; margin >= 0."""
     if not isinstance(box, dict) or set(box) != set(NAMES):
         raise ValueError(f"box must give exactly the intervals {', '.join(NAMES)}, got {box!r}")
-    if isinstance(margin, bool) or not isinstance(margin, (int, float)) or \
-            not math.isfinite(margin) or margin < 0:
-        raise ValueError(f"margin (minimum of L - F) must be a finite number >= 0, got {margin!r}")
+    _margin(margin)
     out = {}
     for n in NAMES:
         iv = box[n]
         if not isinstance(iv, (tuple, list)) or len(iv) != 2:
             raise ValueError(f"box {n} must be a pair (lo, hi), got {iv!r}")
-        lo, hi = (_float(v, n) for v in iv)
+        lo, hi = (_float(v, f"box {n}", _RANGES[n]) for v in iv)
         if not lo < hi:
             raise ValueError(f"box {n} needs lo < hi, got {lo!r}, {hi!r}")
         out[n] = (lo, hi)
@@ -392,26 +410,18 @@ def check_domain(box, margin=DEFAULT_MARGIN):
               "L": arb(out["L"][0]) > 0 and arb(out["L"][1]) < pi / 2,
               "th1": arb(out["th1"][0]) > 0 and arb(out["th1"][1]) < pi,
               "th2": arb(out["th2"][0]) > -pi and arb(out["th2"][1]) < 0}
-    ranges = {"F": "(0, pi/2)", "L": "(0, pi/2)", "th1": "(0, pi)", "th2": "(-pi, 0)"}
     for n in NAMES:
         if not ok[n]:
-            raise ValueError(f"box {n} = {list(out[n])} must lie inside {ranges[n]}")
+            raise ValueError(f"box {n} = {list(out[n])} must lie inside {_RANGES[n]}")
     return out
 
 
-def _float(v, name):
-    if isinstance(v, bool):
-        raise ValueError(f"box {name}: expected a number, got {v!r}")
-    if isinstance(v, str):
-        v = parse_number(v)
-    try:
-        f = float(v)
-    except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"box {name}: expected a real number, got {v!r}") from None
-    if not math.isfinite(f) or (not isinstance(v, float) and Fraction(f) != Fraction(v)
-                                if isinstance(v, (int, Fraction)) else False):
-        raise ValueError(f"box {name}: {v!r} is not a finite binary floating-point number")
-    return f
+def _float(v, name, allowed):
+    """One endpoint as a float (the package's input rule; text through the safe grammar)."""
+    f = real_input_float(v, name, allowed)
+    if f.ndim != 0:
+        raise ValueError(f"{name} must be one number in {allowed}, got {v!r}")
+    return float(f)
 
 
 def certify_convexity(box=None, max_depth=60, progress=None, margin=DEFAULT_MARGIN,
@@ -432,6 +442,10 @@ def certify_convexity(box=None, max_depth=60, progress=None, margin=DEFAULT_MARG
         raise ValueError(f"max_boxes must be an integer >= 1, got {max_boxes!r}")
     if progress is not None and not callable(progress):
         raise ValueError("progress must be a callable or None")
+    if isinstance(boundary_tol, bool) or not isinstance(boundary_tol, (int, float)) or \
+            not boundary_tol > 0:
+        raise ValueError(f"boundary_tol must be a number > 0, got {boundary_tol!r}")
+    margin = _margin(margin)
     dom = check_domain(DEFAULT_DOMAIN if box is None else box, margin)
     t0 = time.perf_counter()
     total = _volume(dom)
@@ -481,7 +495,7 @@ def certify_convexity(box=None, max_depth=60, progress=None, margin=DEFAULT_MARG
                        "|sin(th1 - th2)| > 0",
             "domain": {n: [dom[n][0], dom[n][1]] for n in NAMES},
             "margin": float(margin),
-            "boxes": boxes, "edges": EDGES, "stats": stats}
+            "verdicts": VERDICTS, "boxes": boxes, "edges": EDGES, "stats": stats}
 
 
 # ---------------------------------------------------------------- command line
@@ -521,21 +535,22 @@ def build_parser(prog="sqk certify"):
         except ValueError as exc:
             raise BadArgument(str(exc)) from None
 
-    full = ",".join(f"{n}={_show(FULL_DOMAIN[n][0])}:{_show(FULL_DOMAIN[n][1])}" for n in NAMES)
     p = Parser(prog, "Ball-arithmetic certificate (python-flint arb) that N > 0 and D > 0 of "
                "eq:supp-sp-ddgp on the convex voids of a box of (F, L, th1, th2); check it with "
                "python -m proofs.certificate check FILE.",
                examples=[f"{prog} convexity --out cert.json",
                          f"{prog} convexity --tiny --out tiny.json",
-                         f"{prog} convexity --box {full} --out full.json"])
+                         f"{prog} convexity --box {FULL_BOX} --out full.json"])
     p.add_argument("what", choices=["convexity"], help="the lemma to certify")
     p.add_argument("--box", type=box_arg, default=None,
-                   help="F=LO:HI,L=LO:HI,th1=LO:HI,th2=LO:HI (default: " +
-                   ",".join(f"{n}={_show(DEFAULT_DOMAIN[n][0])}:{_show(DEFAULT_DOMAIN[n][1])}"
-                            for n in NAMES) + ")")
+                   help=f"F=LO:HI,L=LO:HI,th1=LO:HI,th2=LO:HI (default: {DEFAULT_BOX})")
     p.add_argument("--tiny", action="store_true", help="the small test box (a few seconds)")
     p.add_argument("--margin", type=real(0, 1, what="the margin"), default=DEFAULT_MARGIN,
                    help="points with L - F <= margin are outside the domain")
+    p.add_argument("--boundary-tol", type=real(0, None, lo_open=True, what="a tolerance"),
+                   default=BOUNDARY_TOL,
+                   help="a box that may meet G = 0 is 'boundary' once G varies by at most this "
+                        "on it (smaller: fewer boundary points, more boxes)")
     p.add_argument("--max-depth", type=integer(0, 200), default=60, help="bisections per path")
     p.add_argument("--out", type=output_path, required=True, help="certificate file (JSON)")
     p.add_argument("--check", action="store_true",
@@ -544,30 +559,17 @@ def build_parser(prog="sqk certify"):
     return p
 
 
-def _show(x):
-    """A bound as text: pi-based where it is one of the domain's pi expressions."""
-    for text in ("pi/2-0.05", "pi-0.05", "-pi+0.05", "pi-0.3", "-pi+0.3"):
-        if parse_number(text) == x:
-            return text
-    return repr(x)
-
-
 def _run(args):
-    from numeric.tools.args import CommandError, progress_bar
+    from numeric.tools.args import EXIT_FAILED, CommandError, fail, progress_bar
 
     if args.tiny and args.box is not None:
         raise CommandError("give --box or --tiny, not both")
     box = TINY_DOMAIN if args.tiny else args.box
     bar = progress_bar(1.0, "certify", quiet=args.quiet, counts=False)
-
-    def progress(frac):
-        if bar is not None:
-            bar.n = frac
-            bar.refresh()
-
+    progress = None if bar is None else (lambda f: (setattr(bar, "n", f), bar.refresh()))
     try:
         cert = certify_convexity(box, max_depth=args.max_depth, progress=progress,
-                                 margin=args.margin)
+                                 margin=args.margin, boundary_tol=args.boundary_tol)
     finally:
         if bar is not None:
             bar.close()
@@ -578,13 +580,14 @@ def _run(args):
     print(f"{args.out}: {st['boxes']} boxes ({st['counts']}), {st['seconds']} s, "
           f"max depth {st['max_depth']}; volume: {st['volume_fraction']}")
     if st["counts"]["unresolved"]:
-        print(f"not certified: {st['counts']['unresolved']} boxes unresolved", flush=True)
-        return 1
+        return fail(args.prog, f"not certified: {st['counts']['unresolved']} boxes unresolved "
+                    f"after --max-depth {args.max_depth} bisections", EXIT_FAILED)
     if args.check:
         from proofs.certificate import check
         ok, msg = check(cert)
-        print(("checked: " if ok else "CHECK FAILED: ") + msg)
-        return 0 if ok else 1
+        if not ok:
+            return fail(args.prog, f"the checker rejects the certificate: {msg}", EXIT_FAILED)
+        print("checked: " + msg)
     return 0
 
 
@@ -593,4 +596,5 @@ def main(argv=None, prog="sqk certify"):
     from numeric.tools.args import guard
 
     args = build_parser(prog).parse_args(argv)
+    args.prog = prog
     return guard(prog, _run, args)

@@ -25,6 +25,12 @@ COMMANDS = {
     "deploy": ("numeric.tools.pattern_cli", "deploy a pattern to a given cos(omega) and export it"),
     "design": ("numeric.tools.pattern_cli", "design a pattern compatible at a chosen cos(omega*)"),
     "energy": ("numeric.tools.energy_cli", "energy along the deployment path (single/multispring)"),
+    "view": ("numeric.tools.viewer",
+             "write an interactive HTML viewer of the deployment (3D shell, energy, loop)"),
+    "sweep": ("numeric.tools.sweep",
+              "compatible states over a grid of patterns (sweep states), on a dask cluster"),
+    "certify": ("numeric.tools.certify",
+                "ball-arithmetic certificate of the convexity lemma (certify convexity)"),
 }
 
 

@@ -15,8 +15,9 @@ Theorem 1 (SM eq:supp-sp-comp): -1 and at most one more
      "states": [-1.0, 0.81...], "M": 3, "N": 3}
 
 A point whose pattern cannot be built or whose states cannot be found (a ``ValueError`` of
-the library, e.g. ``side*sqrt(K) >= pi/2`` or folded panels) is recorded with ``"states":
-null, "error": "ErrorName: message"``; it does not stop the sweep.
+the library, e.g. ``side*sqrt(K) >= pi/2`` or folded panels, or an
+``IncompatibleCountError``) is recorded with ``"states": null, "error": "ErrorName:
+message"``; it does not stop the sweep.
 
 Streaming and resuming: each record is appended to ``--out`` and flushed as soon as it
 arrives, in completion order.  On start the existing ``--out`` is read and the points
@@ -27,9 +28,10 @@ grid order: ``side`` outermost, then ``K``, ``kb``, and ``kd`` fastest, each in 
 given; records of the file outside the grid (an earlier, different sweep of the same
 M x N) are kept after them, in numeric order.  Each grid point is in the file exactly once.
 
-Grids: ``LO:HI:N`` (N equally spaced values, ends included, ``numpy.linspace``), a comma
-list, or one number; each number in the safe grammar of :mod:`numeric.input.parse`
-(``pi/3``); repeated values count once.
+Grids: ``LO:HI:N`` (N equally spaced values, ends included: with rational ends each value
+is the exact grid point rounded once, so ``0.3:0.7:41`` contains the float 0.4; with
+irrational ends ``numpy.linspace``), a comma list, or one number; each number in the safe
+grammar of :mod:`numeric.input.parse` (``pi/3``); repeated values count once.
 
 Cluster: ``--workers N`` starts a local cluster of N single-threaded worker processes on the
 loopback interface (no dashboard) and stops it at the end, on error and on Ctrl-C;
@@ -40,15 +42,14 @@ workers.
 """
 from __future__ import annotations
 
-import json
 import os
 import sys
-import tempfile
 from contextlib import contextmanager
 
 from numeric.tools.args import (EXIT_FAILED, BadArgument, CommandError, Parser, add_quiet,
                                 fail, guard, integer, output_path, progress_bar, real, real_list)
-from numeric.tools.sweep_map import MAX_MAP_ROWS, RECORD_FIELDS, plot_states, valid_record
+from numeric.tools.sweep_map import MAX_MAP_ROWS, plot_states
+from numeric.tools.sweep_store import Store, SweepResult, read_records
 
 __all__ = ["sweep_states", "serial_states", "grid_points", "grid_values", "read_records",
            "plot_states", "SweepResult", "SweepError", "build_parser", "main", "MAX_POINTS"]
@@ -64,16 +65,6 @@ MAX_CHUNK = 16
 class SweepError(RuntimeError):
     """The cluster could not finish the sweep (workers lost again and again, the package
     missing on the workers); the records computed so far are in the output file."""
-
-
-class SweepResult(list):
-    """The records of the grid points, in grid order (a ``list`` of dicts), with the counts
-    ``computed`` (by this call) and ``reused`` (already in the output file)."""
-
-    def __init__(self, records, computed, reused):
-        super().__init__(records)
-        self.computed = computed
-        self.reused = reused
 
 
 # ---------------------------------------------------------------------------- grids
@@ -102,14 +93,43 @@ def grid_values(text, lo=None, hi=None, lo_open=False, hi_open=False, what="a nu
         if n == 1 and a != b:
             raise BadArgument(f"the range {text!r} has one point but LO != HI; use N >= 2 or "
                               f"a single number")
-        vals = np.linspace(a, b, n).tolist()
+        vals = _exact_steps(parts[0], parts[1], n)
+        if vals is None:
+            vals = np.linspace(a, b, n).tolist()
     else:
         raise BadArgument(f"expected a range LO:HI:N (three parts), a comma list or a number, "
                           f"got {text!r}")
-    out = []
+    return _distinct(float(v) for v in vals)
+
+
+def _exact_steps(lo_text, hi_text, n):
+    """The ``n`` equally spaced values from LO to HI rounded once to the nearest float when
+    both ends are rational (``0.3:0.7:41`` has the value 0.4 a user types); ``None`` for
+    irrational ends (``pi/6``: numpy.linspace of the floats instead)."""
+    from fractions import Fraction
+
+    from numeric.input.numbers import exact_number
+
+    lo, _ = exact_number(lo_text, "LO")
+    hi, _ = exact_number(hi_text, "HI")
+    if not (isinstance(lo, Fraction) and isinstance(hi, Fraction)):
+        return None
+    if n == 1:
+        return [float(lo)]
+    # lo + (hi - lo) i / (n - 1) over one common denominator; int / int rounds correctly
+    den = lo.denominator * hi.denominator * (n - 1)
+    a = lo.numerator * hi.denominator
+    b = hi.numerator * lo.denominator
+    return [(a * (n - 1 - i) + b * i) / den for i in range(n)]
+
+
+def _distinct(vals):
+    """The values in their order, each once (-0.0 read as 0.0: one grid point per value)."""
+    out, seen = [], set()
     for v in vals:
-        v = float(v) + 0.0  # -0.0 -> 0.0: one grid point per value
-        if v not in out:
+        v = v + 0.0
+        if v not in seen:
+            seen.add(v)
             out.append(v)
     return out
 
@@ -132,17 +152,14 @@ def _axis(values, name, allowed, lo, hi, lo_open, hi_open):
                            allowed)
     if arr.ndim != 1 or arr.size == 0 or arr.size > MAX_POINTS:
         raise ValueError(f"{name} must be a non-empty list of at most {MAX_POINTS} numbers in "
-                         f"{allowed}, got {values!r}")
-    out = []
-    for v in arr.tolist():
+                         f"{allowed}, got {values!r:.80}")
+    vals = arr.tolist()
+    for v in vals:
         bad = (lo is not None and (v < lo or (lo_open and v == lo))) or \
               (hi is not None and (v > hi or (hi_open and v == hi)))
         if bad:
             raise ValueError(f"{name}: every value must lie in {allowed}, got {v!r}")
-        v = v + 0.0
-        if v not in out:
-            out.append(v)
-    return out
+    return _distinct(vals)
 
 
 def grid_points(kbs, kds, Ks, sides):
@@ -185,7 +202,9 @@ def _pin_blas():
 
 def _state_point(M, N, kb, kd, K, side, pin=False):
     """The record of one grid point (runs on a worker): the compatible states of the
-    uniform M x N pattern, or ``states = None`` and the library's ``ValueError``."""
+    uniform M x N pattern, or ``states = None`` and the library's error (a ``ValueError``,
+    or ``IncompatibleCountError``: a count of states other than 1 or 2)."""
+    from numeric.patterns.errors import IncompatibleCountError
     from numeric.patterns.pattern import Tessellation
 
     if pin:
@@ -194,7 +213,7 @@ def _state_point(M, N, kb, kd, K, side, pin=False):
     try:
         states = Tessellation.square(M, N, side, K, kb=kb, kd=kd).compatible_states()
         rec["states"] = [float(s) for s in states]
-    except ValueError as exc:
+    except (ValueError, IncompatibleCountError) as exc:
         rec["states"] = None
         rec["error"] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
     rec["M"], rec["N"] = M, N
@@ -204,119 +223,6 @@ def _state_point(M, N, kb, kd, K, side, pin=False):
 def _state_points(M, N, points, pin=False):
     """The records of a chunk of grid points (one task)."""
     return [_state_point(M, N, *p, pin=pin) for p in points]
-
-
-def _key(rec):
-    return (float(rec["kb"]) + 0.0, float(rec["kd"]) + 0.0, float(rec["K"]) + 0.0,
-            float(rec["side"]) + 0.0)
-
-
-# ---------------------------------------------------------------------------- the file
-def read_records(path, M=None, N=None):
-    """The records of a sweep file (one JSON object per line) as ``(records, good_bytes)``:
-    ``good_bytes`` is the length of the file up to its last complete record (a torn last
-    line, from an interrupted write, is not counted).  Raises ``ValueError`` naming the file
-    for a line that is not a sweep record or a record of another pattern size than
-    ``M`` x ``N`` (when given); a missing file has no records."""
-    if path is None or not os.path.exists(path):
-        return [], 0
-    with open(path, "rb") as fh:
-        data = fh.read()
-    recs, pos, lineno = [], 0, 0
-    while pos < len(data):
-        end = data.find(b"\n", pos)
-        last = end < 0
-        stop = len(data) if last else end + 1
-        lineno += 1
-        line = data[pos:stop].strip()
-        if line:
-            try:
-                rec = json.loads(line)
-            except (ValueError, UnicodeDecodeError):
-                rec = None
-            if not valid_record(rec):
-                if last:  # torn write at the end: dropped, recomputed
-                    break
-                raise ValueError(f"out: {path!r} line {lineno} is not a sweep record "
-                                 f"(expected JSON with {', '.join(RECORD_FIELDS)}); choose "
-                                 f"another file")
-            for name, want in (("M", M), ("N", N)):
-                if want is not None and name in rec and rec[name] != want:
-                    raise ValueError(f"out: {path!r} holds a sweep of {rec.get('M')} x "
-                                     f"{rec.get('N')} patterns (line {lineno}), this is "
-                                     f"{M} x {N}; choose another file")
-            recs.append(rec)
-        pos = stop
-    return recs, pos
-
-
-class _Store:
-    """The records of one sweep: those already in the file, and new ones appended (and
-    flushed) one JSON line each; :meth:`finish` rewrites the file in grid order."""
-
-    def __init__(self, path, M, N, points):
-        self.path, self.M, self.N, self.points = path, M, N, points
-        self.have = {}
-        recs, good = read_records(path, M, N)
-        for rec in recs:
-            self.have.setdefault(_key(rec), rec)
-        self.reused = sum(1 for p in points if p in self.have)
-        self.todo = [p for p in points if p not in self.have]
-        self.computed = 0
-        self.fh = None
-        if path is not None:
-            self.fh = open(path, "r+b" if os.path.exists(path) else "wb")
-            self.fh.truncate(good)
-            self.fh.seek(good)
-            if good:
-                self.fh.seek(good - 1)
-                if self.fh.read(1) != b"\n":
-                    self.fh.write(b"\n")
-
-    def add(self, rec):
-        if _key(rec) in self.have:   # a point computed twice (a resubmitted task)
-            return False
-        self.have[_key(rec)] = rec
-        self.computed += 1
-        if self.fh is not None:
-            self.fh.write((json.dumps(rec) + "\n").encode())
-            self.fh.flush()
-        return True
-
-    def close(self):
-        if self.fh is not None:
-            self.fh.close()
-            self.fh = None
-
-    def finish(self):
-        """Every grid point done: the file rewritten in grid order (atomically)."""
-        self.close()
-        grid = [self.have[p] for p in self.points]
-        if self.path is not None:
-            inside = set(self.points)
-            extra = sorted((k for k in self.have if k not in inside),
-                           key=lambda k: (k[3], k[2], k[0], k[1]))
-            _atomic_write(self.path, grid + [self.have[k] for k in extra])
-        return SweepResult(grid, self.computed, self.reused)
-
-
-def _atomic_write(path, records):
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp",
-                               dir=folder)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            for rec in records:
-                fh.write(json.dumps(rec) + "\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-        if os.path.exists(path):
-            os.chmod(tmp, os.stat(path).st_mode & 0o7777)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
 
 
 # ---------------------------------------------------------------------------- runners
@@ -343,7 +249,7 @@ def serial_states(M, N, kbs, kds, Ks, sides, out, progress=True, on_result=None)
     """The sweep of :func:`sweep_states` computed in this process, one point after another
     (same records, same file, same resuming)."""
     M, N, points = _prepare(M, N, kbs, kds, Ks, sides, progress, on_result)
-    store = _Store(_out_arg(out), M, N, points)
+    store = Store(_out_arg(out), M, N, points)
     bar = progress_bar(len(store.todo), "sweep", quiet=not progress or not store.todo,
                        unit="pt")
     try:
@@ -388,10 +294,12 @@ def sweep_states(M, N, kbs, kds, Ks, sides, out, workers=2, scheduler=None, prog
                                   or any(c.isspace() for c in scheduler)):
         raise ValueError(f"scheduler must be a scheduler address such as "
                          f"'tcp://127.0.0.1:8786', got {scheduler!r}")
+    if scheduler is not None:
+        _host_port(scheduler)
     if workers == 0 and scheduler is None:
         return serial_states(M, N, kbs, kds, Ks, sides, out, progress, on_result)
     M, N, points = _prepare(M, N, kbs, kds, Ks, sides, progress, on_result)
-    store = _Store(_out_arg(out), M, N, points)
+    store = Store(_out_arg(out), M, N, points)
     bar = None
     try:
         if store.todo:
@@ -422,6 +330,39 @@ def _ignore_interrupt():
     return IgnoreInterrupt()
 
 
+def _host_port(address):
+    """``(host, port)`` of a TCP scheduler address (``None`` for other protocols), or
+    ValueError naming ``scheduler``."""
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
+
+    try:
+        protocol, loc = parse_address(address)
+        if protocol != "tcp":
+            return None
+        host, port = parse_host_port(loc)
+    except ValueError as exc:
+        raise ValueError(f"scheduler must be a scheduler address such as "
+                         f"'tcp://127.0.0.1:8786', got {address!r} ({exc})") from None
+    return host, port
+
+
+def _probe(address):
+    """A TCP scheduler address must accept a connection within :data:`CONNECT_TIMEOUT`
+    (else ``SweepError``), before a client is built on it (a client whose connection failed
+    blocks the interpreter again when it is collected)."""
+    import socket
+
+    hp = _host_port(address)
+    if hp is None:
+        return
+    try:
+        socket.create_connection(hp, timeout=CONNECT_TIMEOUT).close()
+    except OSError as exc:
+        raise SweepError(f"cannot reach the scheduler at {address}: "
+                         f"{exc.strerror or exc}") from None
+
+
 @contextmanager
 def _client(workers, scheduler):
     """A dask client on the given scheduler, or on a local cluster started (and always
@@ -432,6 +373,7 @@ def _client(workers, scheduler):
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
+        _probe(scheduler)
         client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
         try:
             yield client
@@ -596,9 +538,8 @@ def _run(args, prog):
     except SweepError as exc:
         return fail(prog, exc, EXIT_FAILED)
     except KeyboardInterrupt:
-        print(f"{prog}: interrupted; the records so far are in {args.out!r}: run the same "
-              f"command again to resume", file=sys.stderr)
-        raise
+        return fail(prog, f"interrupted; the records so far are in {args.out!r}: run the same "
+                          f"command again to resume", 130)
     print(_summary(args.out, res))
     if args.png:
         plot_states(res, args.png, title=f"{args.M} x {args.N} patterns: compatible states")

@@ -5,6 +5,7 @@ one more) and the position cos(omega*) of the second one.
 from __future__ import annotations
 
 import math
+import os
 
 __all__ = ["plot_states", "valid_record", "MAX_MAP_ROWS", "RECORD_FIELDS"]
 
@@ -47,7 +48,14 @@ def plot_states(records, path, title=None):
     :data:`MAX_MAP_ROWS` rows."""
     import numpy as np
 
+    if isinstance(records, (str, bytes, dict)) or not hasattr(records, "__iter__"):
+        raise ValueError(f"records must be a non-empty list of sweep records, got "
+                         f"{records!r:.80}")
     records = list(records)
+    if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
+        raise ValueError(f"path must be a file path, got {path!r}")
+    if title is not None and not isinstance(title, str):
+        raise ValueError(f"title must be a text or None, got {title!r}")
     if not records or not all(valid_record(r) for r in records):
         raise ValueError("records must be a non-empty list of sweep records")
     pairs = sorted({(float(r["side"]), float(r["K"])) for r in records})

@@ -20,7 +20,7 @@ from numeric.tools.sweep import grid_values, main, read_records, serial_states, 
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"  # PNG specification, section 5.2 (file signature)
 SIDE = math.pi / 3
-# the 3 x 3 grid of the CLI ranges 0.35:0.45:3 (checked against numpy-free values below)
+# the 3 x 3 grid of the CLI ranges 0.35:0.45:3 (its values are checked in test_grid_values)
 KB = grid_values("0.35:0.45:3")
 KD = grid_values("0.35:0.45:3")
 ARGS = ["states", "--M", "3", "--N", "3", "--kb", "0.35:0.45:3", "--kd", "0.35:0.45:3",
@@ -69,16 +69,21 @@ def _no_new_children(before, timeout=20.0):
 
 # ---------------------------------------------------------------------------- grids
 def test_grid_values():
-    # LO:HI:N has N equally spaced values with both ends exact (hand-computed steps)
-    assert grid_values("0.3:0.7:5") == pytest.approx([0.3, 0.4, 0.5, 0.6, 0.7], abs=1e-15)
+    # LO:HI:N with decimal ends: the exact grid points (hand-computed steps), each the float
+    # nearest to it, i.e. the float of its decimal literal
+    assert grid_values("0.3:0.7:5") == [0.3, 0.4, 0.5, 0.6, 0.7]
     vals = grid_values("0.3:0.7:41")
-    assert len(vals) == 41 and vals[0] == 0.3 and vals[-1] == 0.7
-    assert grid_values("1:0:5") == pytest.approx([1, 0.75, 0.5, 0.25, 0], abs=1e-15)
+    assert vals == [float(f"0.{30 + i}") for i in range(41)]  # steps of 0.01
+    assert grid_values("1:0:5") == [1, 0.75, 0.5, 0.25, 0]
+    assert grid_values("1/3:2/3:3") == [1 / 3, 0.5, 2 / 3]
+    # irrational ends: equal steps between the floats of the ends
+    assert grid_values("pi/6:pi/3:3") == pytest.approx([math.pi / 6, math.pi / 4,
+                                                        math.pi / 3], rel=1e-15)
     assert grid_values("pi/3") == [math.pi / 3]
     assert grid_values("pi/6:pi/6:1") == [math.pi / 6]
     assert grid_values("0.4, 1/2, 0.4") == [0.4, 0.5]          # repeated values once
     assert grid_values("-0.0,0") == [0.0]
-    assert KB == pytest.approx([0.35, 0.4, 0.45], abs=1e-15)
+    assert KB == [0.35, 0.4, 0.45]
 
 
 @pytest.mark.parametrize("bad", ["0.3:0.7", "a:b:c", "0.3:0.7:0", "0.3:0.7:2.5", "1:0:5",
@@ -196,6 +201,28 @@ def test_file_of_another_size_is_refused(tmp_path, serial_file, capsys):
 
 
 # ---------------------------------------------------------------------------- clusters
+def _free_port():
+    import socket
+
+    with socket.socket() as sk:
+        sk.bind(("127.0.0.1", 0))
+        return sk.getsockname()[1]
+
+
+@pytest.mark.parametrize("address, code, says", [
+    ("tcp://localhost:abc", 2, "scheduler must be a scheduler address"),
+    ("tcp://[::1", 2, "scheduler must be a scheduler address"),
+    (None, 1, "cannot reach the scheduler"),          # a port nobody listens on
+])
+def test_bad_scheduler(address, code, says, tmp_path, capsys):
+    address = address or f"tcp://127.0.0.1:{_free_port()}"
+    out = tmp_path / "s.jsonl"
+    assert main(ARGS + ["--scheduler", address, "--out", str(out)]) == code
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and says in err[0], err
+    assert not out.exists() or out.read_text() == ""
+
+
 def test_worker_killed_mid_run(tmp_path, serial_file, cluster):
     """One of two workers is killed (SIGKILL) when the first record arrives: dask reruns its
     points on the other worker and the file equals the serial sweep."""
@@ -204,17 +231,20 @@ def test_worker_killed_mid_run(tmp_path, serial_file, cluster):
     with Client(cluster.scheduler_address, set_as_default=False) as client:
         pids = client.run(os.getpid)
     assert len(pids) == 2
-    victim = sorted(pids.values())[0]
-    seen = []
+    address, victim = min(pids.items(), key=lambda kv: kv[1])
+    seen, running = [], []
 
     def kill_once(rec):
         if not seen:
+            # the points the scheduler has sent to the victim: lost with it, run again
+            running.append(len(cluster.scheduler.workers[address].processing))
             os.kill(victim, signal.SIGKILL)
         seen.append(rec)
 
     out = tmp_path / "s.jsonl"
     res = sweep_states(3, 3, KB, KD, [1], [SIDE], str(out), scheduler=cluster.scheduler_address,
                        progress=False, on_result=kill_once)
+    assert running[0] >= 1                          # the kill interrupted work
     assert len(seen) == 9 and res.computed == 9     # the sweep went on after the kill
     assert _lines(out) == serial_file
     with Client(cluster.scheduler_address, set_as_default=False) as client:
