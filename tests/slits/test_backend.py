@@ -161,7 +161,7 @@ def test_loop_backends_match_the_3d_reference(lp):
     with mpmath.workdps(50):
         delta = max((cr - lp.x) / (1 + cr), mpmath.mpf(10) ** -30)
     for n in (0, 1):
-        ref = ref_loop(lp.loop.slits, lp.x, n, REF_DPS)
+        ref = ref_loop(lp.loop.slits, lp.x, n, REF_DPS if n == 0 else REF_DPS + 20)  # diff needs more
         f = loop(lp.x) if n == 0 else loop.derivative(lp.x, 1)
         v = loop(lp.x, dps=REF_DPS) if n == 0 else loop.derivative(lp.x, 1, dps=REF_DPS)
         with mpmath.workdps(50):

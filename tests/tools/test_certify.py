@@ -389,6 +389,11 @@ def test_command_line(tmp_path, capsys):
                    "--out", str(out), "--quiet", "--check"]) == 0
     assert "checked: verified" in capsys.readouterr().out
     assert P.main(["check", str(out)]) == 0
+    # too few bisections: the certificate is written but not complete, exit status 1
+    assert C.main(["convexity", "--tiny", "--max-depth", "2", "--out", str(out), "--quiet"]) == 1
+    assert "unresolved" in capsys.readouterr().err
+    ok, msg = P.check(json.loads(out.read_text()))
+    assert not ok and "unknown verdict 'unresolved'" not in msg or "unresolved" in msg
     # the output folder is checked before any work; bad --box text is a usage error
     with pytest.raises(SystemExit) as exc:
         C.main(["convexity", "--out", str(tmp_path / "no" / "x.json")])
