@@ -393,7 +393,7 @@ def test_command_line(tmp_path, capsys):
     assert C.main(["convexity", "--tiny", "--max-depth", "2", "--out", str(out), "--quiet"]) == 1
     assert "unresolved" in capsys.readouterr().err
     ok, msg = P.check(json.loads(out.read_text()))
-    assert not ok and "unknown verdict 'unresolved'" not in msg or "unresolved" in msg
+    assert not ok and "'unresolved'" in msg and "unknown verdict" in msg
     # the output folder is checked before any work; bad --box text is a usage error
     with pytest.raises(SystemExit) as exc:
         C.main(["convexity", "--out", str(tmp_path / "no" / "x.json")])
