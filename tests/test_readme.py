@@ -58,10 +58,12 @@ def _command_lines():
 
 COMMANDS = _command_lines()
 #: commands that take more than a few seconds run only with -m slow
-SLOW = ("sqk check", "python -m proofs", "sqk prove", "sqk bench", "sqk sweep")
+SLOW = ("sqk check", "python -m proofs", "sqk prove", "sqk bench", "sqk sweep", "sqk certify")
 #: regenerates the README's own figures in the checkout: tested with an output folder in
 #: tests/tools/test_figures.py instead
-EXCLUDED = ("python -m numeric.figures.make_figures",)
+EXCLUDED = ("python -m numeric.figures.make_figures",
+            # checks the file the certify command writes: tests/tools/test_certify.py runs both
+            "python -m proofs.certificate")
 
 
 def test_readme_has_commands():
