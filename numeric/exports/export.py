@@ -262,6 +262,9 @@ def draw_shell(ax, corners, K, gaps=None, ref_corners=None, sphere=True, gap_tol
     Returns ``ax``."""
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
+    if not callable(getattr(ax, "add_collection3d", None)):
+        raise ValueError(f"ax must be a 3D matplotlib Axes (projection='3d'), got "
+                         f"{type(ax).__name__}")
     c = corners_arg(corners)
     K = curvature_arg(K)
     n = outward_normal(c, K)
@@ -380,6 +383,8 @@ def draw_pattern(ax, corners, K, hinges=None):
     Returns ``ax``."""
     from matplotlib.collections import LineCollection, PolyCollection
 
+    if not callable(getattr(ax, "add_collection", None)) or hasattr(ax, "add_collection3d"):
+        raise ValueError(f"ax must be a 2D matplotlib Axes, got {type(ax).__name__}")
     c = corners_arg(corners)
     K = curvature_arg(K)
     if K > 0 and not np.all(c[..., 0] > 0):
@@ -418,6 +423,8 @@ def draw_loop(ax, loop, mark=None, n=400):
     cos(omega)) on its domain with the diagonal g(x) = x and the compatible states on it
     (eq:supp-sp-comp, main text Fig. 2(d)); ``mark``: a state drawn as a dotted vertical
     line.  Returns ``ax``."""
+    if not callable(getattr(ax, "axvline", None)):
+        raise ValueError(f"ax must be a matplotlib Axes, got {type(ax).__name__}")
     try:
         lo, hi = (float(t) for t in loop.domain())
         states = [float(s) for s in loop.compatible_states()]

@@ -103,9 +103,10 @@ class Tessellation(SquarePattern):
 
     def plot(self, path, view="pattern", title=None):
         """PNG of the undeployed panels (``view`` = "pattern" or "3d")."""
-        from numeric.exports.export import plot
+        from numeric.exports.export import hinge_points, plot
 
-        return plot(self.corners(), self.K, path, view=view, title=title)
+        return plot(self.corners(), self.K, path, view=view, title=title,
+                    hinges=hinge_points(self) if view == "pattern" else None)
 
     def to_stl(self, thickness=0.0, path=None):
         """The undeployed panels as ASCII STL text (:func:`numeric.exports.stl.to_stl`;

@@ -153,9 +153,10 @@ class Configuration:
 
     def plot(self, path, view="3d", title=None):
         """PNG of the deployed panels (``view`` = "3d" or "pattern")."""
-        from numeric.exports.export import plot
+        from numeric.exports.export import hinge_gaps, plot
 
-        return plot(self.corners, self.tess.K, path, view=view, title=title)
+        return plot(self.corners, self.tess.K, path, view=view, title=title,
+                    gaps=hinge_gaps(self) if view == "3d" else None)
 
     def to_stl(self, thickness=0.0, path=None):
         """The deployed panels as ASCII STL text (:func:`numeric.exports.stl.to_stl`;

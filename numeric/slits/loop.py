@@ -138,6 +138,14 @@ class Loop:
         self.is_floppy = self.is_mobius and out[0].planar
         self._cache = {}
 
+    def _repr_png_(self):  # notebook display: g(x) with the diagonal and the states
+        from numeric.exports.reprs import loop_png
+        return loop_png(self)
+
+    def _repr_html_(self):  # notebook display: parameters and picture
+        from numeric.exports.reprs import loop_repr_html
+        return loop_repr_html(self)
+
     def __repr__(self):
         return "Loop([" + ", ".join(repr(s) for s in self.slits) + "])"
 

@@ -129,6 +129,8 @@ _COEFF_GUARD_BITS = 96
 _X_NAME = "x = cos(alpha)"
 #: points per chunk of the vectorised float64 evaluation (temporaries stay in cache)
 _CHUNK = 8192
+_SIDES = "0 < a, b, c, d with a + b = c + d < pi/sqrt(K)"
+_KRANGE = "K >= 0 (sphere K > 0, plane K = 0) with a + b < pi/sqrt(K)"
 
 
 def _exact_add(*terms):
@@ -146,10 +148,6 @@ def _exact_add(*terms):
 def _num(value, dps=60):
     with working(dps) as ctx:
         return result(eval_exact(ctx, value), dps)
-
-
-_SIDES = "0 < a, b, c, d with a + b = c + d < pi/sqrt(K)"
-_KRANGE = "K >= 0 (sphere K > 0, plane K = 0) with a + b < pi/sqrt(K)"
 
 
 class Slit:
@@ -231,6 +229,14 @@ class Slit:
         self._cache = {}
 
     # ----------------------------------------------------------------- representation
+    def _repr_png_(self):  # notebook display: the void with its four angles
+        from numeric.exports.reprs import slit_png
+        return slit_png(self)
+
+    def _repr_html_(self):  # notebook display: parameters and picture
+        from numeric.exports.reprs import slit_repr_html
+        return slit_repr_html(self)
+
     def __repr__(self):
         def fmt(v):
             return str(v) if not isinstance(v, Fraction) else (

@@ -14,6 +14,8 @@ import sys
 
 import numpy as np
 
+from numeric.exports.stl import add_stl_options, write_from_args
+
 from numeric.tools.args import (CommandError, Parser, add_quiet, dps, guard, integer,
                                 output_path, real, real_list, with_progress)
 
@@ -78,6 +80,7 @@ def build_parser(cmd, prog=None):
     p.add_argument("--obj", type=output_path, metavar="FILE", help="write a Wavefront OBJ file")
     p.add_argument("--fold", type=output_path, metavar="FILE",
                    help="write a FOLD file (the origami community's JSON format)")
+    add_stl_options(p, path_type=output_path)
     p.add_argument("--view", choices=("pattern", "3d"), default=None,
                    help="PNG view (default: pattern for 'pattern', 3d for deploy and design)")
     p.add_argument("--states", action="store_true",
@@ -137,13 +140,19 @@ def _run(cmd, args):
                     success=bool(res.success))
         write_outputs(tess, None, None, args.obj)
         if args.png:
-            plot(tess.deploy(c).corners, tess.K, args.png, view=args.view or "3d",
-                 title=f"designed, cos(omega*) = {c:.6g}")
+            from numeric.exports.export import hinge_gaps
+
+            shown = tess.deploy(c)
+            view = args.view or "3d"
+            plot(shown.corners, tess.K, args.png, view=view,
+                 title=f"designed, cos(omega*) = {c:.6g}",
+                 gaps=hinge_gaps(shown) if view == "3d" else None)
         doc = json.loads(tess.to_json())
     if args.fold:
         from numeric.exports.fold import write_fold
 
         write_fold(cfg if cmd == "deploy" else tess, args.fold)
+    write_from_args(cfg if cmd == "deploy" else tess, args)
     if args.states:
         info["compatible_states"] = [float(x) for x in tess.compatible_states()]
     if doc is not None and args.out:

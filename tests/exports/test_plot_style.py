@@ -142,6 +142,17 @@ def test_bad_plot_input(tmp_path):
         hinge_gaps(t)
     with pytest.raises(ValueError, match="tess"):
         combined(c, 0.0)
+    from matplotlib.figure import Figure
+
+    from numeric.exports.export import draw_loop, draw_shell
+    with pytest.raises(ValueError, match="3D"):
+        draw_shell(Figure().add_subplot(111), c, 1)
+    with pytest.raises(ValueError, match="2D"):
+        draw_pattern(Figure().add_subplot(111, projection="3d"), c, 1)
+    with pytest.raises(ValueError, match="ax"):
+        draw_loop(None, t.loop())
+    with pytest.raises(ValueError, match="loop"):
+        draw_loop(Figure().add_subplot(111), t)
 
 
 def test_make_figures_combined(tmp_path):
