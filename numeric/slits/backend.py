@@ -36,7 +36,8 @@ import mpmath
 import numpy as np
 from mpmath import libmp
 
-__all__ = ["Backend", "Float64Backend", "MpBackend", "FLOAT64", "FLOAT64_SCALAR", "mp_backend"]
+__all__ = ["Backend", "ExactSumsBackend", "Float64Backend", "MpBackend", "FLOAT64", "FLOAT64_SCALAR",
+           "mp_backend"]
 
 
 class Backend:
@@ -140,7 +141,24 @@ FLOAT64 = Float64Backend()
 FLOAT64_SCALAR = Float64Backend(scalar=True)
 
 
-class MpBackend(Backend):
+class ExactSumsBackend(Backend):
+    """Methods shared by the backends whose numbers carry their own precision (mpmath, arb):
+    a double-double sum is a plain sum there, and there are no floating-point flags."""
+
+    @staticmethod
+    def dd_add(hi, lo, x):
+        return hi + x
+
+    @staticmethod
+    def dd_sub(hi, lo, x):
+        return hi - x
+
+    @staticmethod
+    def errstate():
+        return contextlib.nullcontext()
+
+
+class MpBackend(ExactSumsBackend):
     """mpmath numbers of one private context ``ctx`` (``numeric.input.precision.working``).
 
     Branches are Python conditionals (one point at a time); ``sqrt`` works on the raw mpf
@@ -199,19 +217,6 @@ class MpBackend(Backend):
         if not offset:
             return x, self.zero
         return self.ctx.fsub(x, offset, exact=True), self.zero
-
-    @staticmethod
-    def dd_add(hi, lo, x):
-        return hi + x
-
-    @staticmethod
-    def dd_sub(hi, lo, x):
-        return hi - x
-
-    @staticmethod
-    def errstate():
-        return contextlib.nullcontext()
-
 
 _MP_BACKENDS = {}
 

@@ -35,7 +35,7 @@ import contextlib
 
 from flint import arb, ctx
 
-from numeric.slits.backend import Backend
+from numeric.slits.backend import ExactSumsBackend
 
 __all__ = ["ArbBackend", "UndecidableBranch", "arb_precision", "arb_backend"]
 
@@ -58,7 +58,7 @@ def arb_precision(prec):
 _ZERO = arb(0)
 
 
-class ArbBackend(Backend):
+class ArbBackend(ExactSumsBackend):
     """Arb balls at ``prec`` bits (use inside :func:`arb_precision`; the constants are made
     at ``prec`` whatever the current precision)."""
 
@@ -142,17 +142,6 @@ class ArbBackend(Backend):
     def split(self, x, offset=0):
         return (x - offset if offset else x), self.zero
 
-    @staticmethod
-    def dd_add(hi, lo, x):
-        return hi + x
-
-    @staticmethod
-    def dd_sub(hi, lo, x):
-        return hi - x
-
-    @staticmethod
-    def errstate():
-        return contextlib.nullcontext()
 
 
 _BACKENDS = {}
