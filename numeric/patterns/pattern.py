@@ -101,6 +101,13 @@ class Tessellation(SquarePattern):
 
         return to_fold(self, frames=frames, **kw)
 
+    def to_html(self, path, cos_omegas=None, **kw):
+        """Write the interactive deployment viewer (:func:`numeric.patterns.viewer.write_html`):
+        one self-contained HTML file, a slider over ``cos_omegas`` (default: the feasible range)."""
+        from numeric.patterns.viewer import write_html
+
+        return write_html(self, path, cos_omegas=cos_omegas, **kw)
+
     def plot(self, path, view="pattern", title=None):
         """PNG of the undeployed panels (``view`` = "pattern" or "3d")."""
         from numeric.exports.export import hinge_points, plot

@@ -271,3 +271,16 @@ def test_renders_in_headless_chromium(tess, tmp_path):
     # the 2D panels change too (the moving markers): the right part differs somewhat
     right = (slice(60, 650), slice(700, 1190))
     assert np.any(np.abs(shots[0][right] - shots[1][right]).sum(axis=2) > 30)
+
+
+def test_tessellation_to_html(tmp_path):
+    """``tess.to_html(path, cos_omegas=...)`` writes the same self-contained viewer."""
+    import math
+
+    from numeric import Tessellation
+
+    tess = Tessellation.square(3, 3, side=math.pi / 3, K=1, kb=0.4)
+    path = tess.to_html(str(tmp_path / "v.html"), cos_omegas=[-1.0, -0.5, 0.0])
+    text = (tmp_path / "v.html").read_text()
+    assert path.endswith("v.html") and "<script src=\"http" not in text
+    assert text.count("Plotly") > 0
