@@ -305,7 +305,11 @@ def _eq_tfi(F, A, B, grad):
     t2 = _square(cf) * (2 * _square(s1) - _square(S) + 2 * _square(s2)) * _square(S)
     t3 = _square(sf) * _square(m)
     t4 = -_square(cf) * _square(S)
-    return t1, t2, t3, t4, m, tf, S
+    # N = 4 s1^2 s2^2 Q + (s1^2 - s2^2)^2 (sin^2 L - sin^2 F), Q = qa cos^2 L + qb sin^2 L
+    qa = _square(sf) * _square(tf) * _square(m)
+    qb = _square(cf) * _square(S)
+    s12 = _square(s1) * _square(s2)
+    return t1, t2, t3, t4, m, tf, S, qa, qb, (s12.x if isinstance(s12, _D) else s12)
 
 
 class _Box:
@@ -336,6 +340,10 @@ class _Box:
     def D(self, L):
         return self._enclose(lambda q, s, c: q[2] * (c * c) + q[3] * (s * s), L)
 
+    def N_lower(self, L):
+        """4 s1^2 s2^2 Q at L: a lower bound of N at the box's points with this L >= F."""
+        return 4 * self.X[9] * self._enclose(lambda q, s, c: q[7] * (c * c) + q[8] * (s * s), L)
+
     def M(self, L):
         return self.X[5].x * arb(L).cos() * self.X[4].x
 
@@ -359,6 +367,43 @@ def _factorisation_ok():
     return D - cf ** 2 * (M - sl * S) * (M + sl * S) == 0
 
 
+def _reduce(p, pairs):
+    """The normal form of the polynomial ``p`` modulo c^2 + s^2 - 1 for each (c, s) of
+    ``pairs`` (generator indices): every c^(2j + e) becomes c^e (1 - s^2)^j.  The leading
+    terms c^2 are pairwise coprime, so this is a Groebner basis and the normal form is 0
+    exactly when p vanishes wherever c^2 + s^2 = 1 for all pairs."""
+    ctx = p.context()
+    gens = ctx.gens()
+    out = ctx.from_dict({})
+    for exps, coef in p.to_dict().items():
+        exps = list(exps)
+        term = ctx.from_dict({}) + int(coef)
+        for ci, si in pairs:
+            j, exps[ci] = divmod(exps[ci], 2)
+            term = term * (1 - gens[si] ** 2) ** j
+        for k, e in enumerate(exps):
+            term = term * gens[k] ** e
+        out = out + term
+    return out
+
+
+def _sos_ok():
+    """N = t1 cos^2 L + t2 sin^2 L (eq:supp-sp-tfi as printed) equals
+    4 s1^2 s2^2 (sin^2F tan^2F cos^2L m^2 + cos^2F sin^2L S12^2) + (s1^2 - s2^2)^2 (sin^2 L -
+    sin^2 F), with S12 = s1 c2 - c1 s2, as polynomials in the sines and cosines of F, L, th1,
+    th2 (tan F and m free) modulo the four Pythagorean relations."""
+    names = ("c1", "s1", "c2", "s2", "cf", "sf", "cl", "sl", "t", "m")
+    ctx = flint.fmpz_mpoly_ctx.get(names, "lex")
+    c1, s1, c2, s2, cf, sf, cl, sl, t, m = ctx.gens()
+    S = s1 * c2 - c1 * s2
+    t1 = 4 * sf ** 2 * t ** 2 * m ** 2 * s1 ** 2 * s2 ** 2 - sf ** 2 * (s1 ** 2 - s2 ** 2) ** 2
+    t2 = cf ** 2 * (2 * s1 ** 2 - S ** 2 + 2 * s2 ** 2) * S ** 2
+    lhs = t1 * cl ** 2 + t2 * sl ** 2
+    rhs = (4 * s1 ** 2 * s2 ** 2 * (sf ** 2 * t ** 2 * cl ** 2 * m ** 2 + cf ** 2 * sl ** 2 * S ** 2)
+           + (s1 ** 2 - s2 ** 2) ** 2 * (sl ** 2 - sf ** 2))
+    return _reduce(lhs - rhs, ((0, 1), (2, 3), (4, 5), (6, 7))) == 0
+
+
 def _verdict(i, b, verdict, margin):
     """None if the box's verdict holds, else the reason (one line)."""
     L0, L1 = b["L"]
@@ -376,8 +421,8 @@ def _verdict(i, b, verdict, margin):
             return None
         return f"{_show(i, b, verdict)}: neither L - F <= {margin!r} nor G <= 0 (G <= {float(g.upper()):.3g})"
     box = _Box(b)
-    for L in (L0, L1):
-        n = box.N(L)
+    for L in (L0, L1):     # N >= 4 s1^2 s2^2 Q at points with L >= F (_sos_ok), Q affine in u
+        n = box.N_lower(L)
         if not n > 0:
             return f"{_show(i, b, verdict)}: N >= {float(n.lower()):.3g} at L = {L!r} is not > 0"
     if verdict == "positive":
@@ -405,6 +450,8 @@ def check(doc):
     with _Prec(_PREC):
         if not _factorisation_ok():
             return False, "the factorisation of D does not hold"
+        if not _sos_ok():
+            return False, "the decomposition of N does not hold"
         bad = _cover(dom, boxes)
         if bad:
             return False, bad

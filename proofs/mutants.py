@@ -38,7 +38,7 @@ from proofs.core import Outcome, combine
 
 __all__ = ["Mutant", "CONCLUSIONS", "UNCOVERED", "registry", "clear_caches", "set_item",
            "set_attr", "null_patch", "dependents", "baseline_run", "run_mutant", "run_mutants",
-           "main"]
+           "as_json_row", "main"]
 
 #: the conclusions of the proof graph (SM Sec. III, Cor. 1, Cor. 2, SM Sec. VI.A)
 CONCLUSIONS = ("convexity.spherical", "mobius.loop", "convexity.planar", "spring.taylor")
@@ -519,6 +519,23 @@ def _table(rows, out, seconds):
               f"{', '.join(bare) or 'none'}; {seconds:.1f} s\n")
 
 
+def as_json_row(row):
+    """The ``--mutants --json`` object of a step: ``id``, ``mutants`` (how many it has),
+    ``caught`` (how many turned it failed, with every conclusion resting on it), ``status``,
+    ``own_status``, ``ok`` (True: all caught; False: a survivor, or a proved step without a
+    mutant; None: a checked/argued step, which needs none), ``details`` (one entry per mutant)
+    and ``note`` where there is one."""
+    details = row["mutants"]
+    out = {"id": row["id"], "mutants": len(details),
+           "caught": sum(bool(e["caught"] and e["conclusions_failed"] == e["conclusions"])
+                         for e in details),
+           "status": row["status"], "own_status": row["own_status"], "ok": row["caught"],
+           "details": details}
+    if "note" in row:
+        out["note"] = row["note"]
+    return out
+
+
 def main(names=None, as_json=False, out=None, *, lemmas=None, mutants=None, baseline=None):
     """``--mutants``: run the mutants of the lemmas ``names`` (default: all) and print a table
     (or, with ``as_json``, the JSON list of :func:`run_mutants` rows).  ``lemmas``: the Lemma
@@ -531,7 +548,7 @@ def main(names=None, as_json=False, out=None, *, lemmas=None, mutants=None, base
     t0 = time.perf_counter()
     rows, _ = run_mutants(lemmas, names, mutants, baseline=baseline)
     if as_json:
-        json.dump(rows, out, indent=1)
+        json.dump([as_json_row(r) for r in rows], out, indent=1)
         out.write("\n")
     else:
         _table(rows, out, time.perf_counter() - t0)

@@ -49,9 +49,18 @@ class Tessellation(SquarePattern):
     True
     """
 
-    def deploy(self, cos_omega, dps=None):
-        """The relaxed tessellation at ``cos(omega)`` (see :mod:`numeric.patterns.kinematics`)."""
-        return _kinematics.deploy(self, cos_omega, dps=dps)
+    def deploy(self, cos_omega, dps=None, admissible=False):
+        """The relaxed tessellation at ``cos(omega)`` (see :mod:`numeric.patterns.kinematics`);
+        ``admissible=True`` raises :class:`numeric.patterns.overlap.InadmissibleError` when
+        panels interpenetrate (:func:`numeric.patterns.placement.deploy`)."""
+        return _kinematics.deploy(self, cos_omega, dps=dps, admissible=admissible)
+
+    def feasible_range(self, tol=1e-15):
+        """``(-1.0, c_r)``: the feasible range of cos(omega) of the whole tessellation (the
+        tightest slit decides; :func:`numeric.patterns.states.feasible_range`)."""
+        from numeric.patterns.states import feasible_range
+
+        return feasible_range(self, tol=tol)
 
     def loop(self, dps=None):
         """The :class:`numeric.slits.loop.Loop` of the four slits around ``P[2,2]`` in

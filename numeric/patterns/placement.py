@@ -15,10 +15,50 @@ import math
 import numpy as np
 
 from numeric.input.precision import result, to_ctx, working
+from numeric.patterns.errors import DeploymentDomainError
 from numeric.patterns.inputs import dps_arg, pattern_arg
+from numeric.patterns.overlap import InadmissibleError, deepest_overlap
 from numeric.patterns.propagation import cos_input, propagate
 
-__all__ = ["Configuration", "deploy"]
+__all__ = ["Configuration", "deploy", "feasible_top", "range_text", "InadmissibleError"]
+
+
+# ----------------------------------------------------------------------------------------
+# the feasible range [-1, c_r] of the whole relaxed tessellation
+# ----------------------------------------------------------------------------------------
+def feasible_top(tess, tol=1e-15):
+    """Upper end c_r of the feasible range ``[-1, c_r]`` of the whole relaxed tessellation:
+    the largest cos(omega) (bisection to ``tol``, a float in (0, 0.1], not checked here)
+    where every slit of the spanning tree has a convex void (:func:`propagate` succeeds);
+    the tightest slit decides.  Cached on ``tess`` per ``tol``."""
+    cache = tess.__dict__.setdefault("_feasible_top", {})
+    if tol in cache:
+        return cache[tol]
+
+    def ok(x):
+        try:
+            propagate(tess, x)
+            return True
+        except ValueError:
+            return False
+
+    if ok(1.0):
+        top = 1.0
+    else:
+        lo, hi = -1.0, 1.0
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            if mid <= lo or mid >= hi:      # adjacent floats: nothing left to bisect
+                break
+            lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+        top = lo
+    cache[tol] = top
+    return top
+
+
+def range_text(tess):
+    """``"[-1, c_r = ...] of this M x N pattern"`` for error messages."""
+    return f"[-1, c_r = {feasible_top(tess)!r}] of this {tess.M} x {tess.N} pattern"
 
 
 # ----------------------------------------------------------------------------------------
@@ -111,7 +151,11 @@ class Configuration:
     gamma, delta)), ``transforms`` (per panel: 3x3 rotation (K > 0, unit sphere) or
     homogeneous planar motion (K = 0)), ``corners`` (numpy ``(P, 4, 3)`` deployed corners,
     float, same order as ``tess.corners()``), ``residuals`` (gaps at the disconnected hinges,
-    lengths, eq:supp-sp-comp; mp values when ``dps`` is given), ``disconnected``.
+    lengths, eq:supp-sp-comp; mp values when ``dps`` is given), ``disconnected``,
+    ``overlap`` (the largest penetration depth between any two panels, a length, 0.0 when
+    none: :func:`numeric.patterns.overlap.overlap`) and ``overlap_off_gaps`` (the same
+    without the pairs of panels split by a disconnected hinge, whose misfit at an
+    incompatible state is the residual and may push one panel into the other).
     """
 
     def __init__(self, tess, cos_omega, dps, angles, transforms, corners, residuals,
@@ -133,6 +177,25 @@ class Configuration:
     @property
     def panel_ids(self):
         return self.tess.panel_ids
+
+    def _deepest(self, off_gaps):
+        key = "_overlap_off" if off_gaps else "_overlap_all"
+        hit = self.__dict__.get(key)
+        if hit is None:
+            skip = [(a, b) for _, a, b in self.disconnected] if off_gaps else None
+            hit = deepest_overlap(self.corners, float(self.tess.K), exclude=skip)
+            self.__dict__[key] = hit
+        return hit
+
+    @property
+    def overlap(self):
+        """Largest penetration depth between two panels (a length; 0.0: admissible)."""
+        return self._deepest(False)[0]
+
+    @property
+    def overlap_off_gaps(self):
+        """:attr:`overlap` without the pairs split by a disconnected hinge."""
+        return self._deepest(True)[0]
 
     def to_json(self):
         from numeric.exports.export import configuration_json
@@ -183,21 +246,47 @@ class Configuration:
         return configuration_text(self)
 
 
-def deploy(tess, cos_omega, dps=None):
+def deploy(tess, cos_omega, dps=None, admissible=False):
     """The relaxed tessellation ``tess`` at ``cos(omega)`` (module docstring).
 
-    ``cos_omega`` in the feasible domain ``[-1, c_r]`` (numbers per the package's input rule,
-    text such as ``"-1/2"`` through the safe grammar); outside ``[-1, 1]`` or beyond ``c_r``
-    :class:`DeploymentDomainError`.  ``dps`` (requires a pattern built with at least that
-    ``dps``) evaluates angles, rotations and residuals in mpmath.
+    ``cos_omega`` in the feasible range ``[-1, c_r]`` (``tess.feasible_range()``; numbers
+    per the package's input rule, text such as ``"-1/2"`` through the safe grammar); outside
+    ``[-1, 1]`` or beyond ``c_r`` :class:`DeploymentDomainError`, whose message names the
+    range.  ``dps`` (requires a pattern built with at least that ``dps``) evaluates angles,
+    rotations and residuals in mpmath.  ``admissible=True``: raise
+    :class:`InadmissibleError` (a ValueError) when two panels interpenetrate
+    (``config.overlap > 0``).
     """
     pattern_arg(tess)
     dps = dps_arg(dps)
-    cos_omega = cos_input(cos_omega, "cos(omega)", dps)
+    if not isinstance(admissible, (bool, np.bool_)):
+        raise ValueError(f"admissible must be True or False, got {admissible!r}")
+    try:
+        cos_omega = cos_input(cos_omega, "cos(omega)", dps)
+    except DeploymentDomainError as exc:
+        raise DeploymentDomainError(f"cos_omega must be in the feasible range "
+                                    f"{range_text(tess)}: {exc}") from None
     if dps is not None and (tess.dps is None or tess.dps < dps):
         raise ValueError(f"dps must be at most the pattern's dps ({tess.dps}): deploy at "
                          f"dps={dps} needs a pattern built with dps >= {dps}")
-    states, _ = propagate(tess, cos_omega, dps)
+    try:
+        states, _ = propagate(tess, cos_omega, dps)
+    except DeploymentDomainError as exc:
+        raise DeploymentDomainError(f"cos_omega must be in the feasible range "
+                                    f"{range_text(tess)}, got {float(cos_omega)!r} ({exc})") \
+            from None
+    cfg = _place(tess, cos_omega, dps, states)
+    if admissible and cfg.overlap > 0:
+        depth, (i, j) = cfg._deepest(False)
+        raise InadmissibleError(
+            f"the configuration at cos_omega = {float(cos_omega)!r} is not admissible: panels "
+            f"{tess.panel_ids[i]} and {tess.panel_ids[j]} interpenetrate by a depth of "
+            f"{depth:.6g} (largest panel overlap)")
+    return cfg
+
+
+def _place(tess, cos_omega, dps, states):
+    """Rigid placement of the panels from the slit states (steps 2 and 3)."""
     L = tess.layout
     planar = float(tess.K) == 0
     X = _unit_points(tess, dps)

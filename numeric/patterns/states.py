@@ -10,11 +10,19 @@ from numeric.input.precision import result, to_ctx, working
 from numeric.patterns.errors import (DeploymentDomainError, FloppyTessellationError,
                                      IncompatibleCountError)
 from numeric.patterns.inputs import dps_arg, int_option, pattern_arg, real_option
-from numeric.patterns.placement import deploy
-from numeric.patterns.propagation import _mpf, loop_mismatch, loop_of, loop_slits, propagate
+from numeric.patterns.placement import deploy, feasible_top
+from numeric.patterns.propagation import _mpf, loop_mismatch, loop_of, loop_slits
 from numeric.slits.loop import FloppyLoopError
 
-__all__ = ["feasible_interval", "compatible_states"]
+__all__ = ["feasible_interval", "feasible_range", "compatible_states"]
+
+
+def feasible_range(tess, tol=1e-15):
+    """The feasible range ``(-1.0, c_r)`` of cos(omega) of the whole relaxed tessellation
+    (Theorem 1, eq:supp-sp-comp): every slit has a convex void for ``-1 <= cos(omega) <=
+    c_r``; the tightest slit decides (bisection to ``tol`` in (0, 0.1], see
+    :func:`feasible_interval`).  ``deploy`` beyond it raises :class:`DeploymentDomainError`."""
+    return -1.0, feasible_interval(tess, tol=tol)[1]
 
 
 def _chain_feasible(tess, x):
@@ -52,14 +60,7 @@ def feasible_interval(tess, tol=1e-15, full=True):
     if not full:
         return c_loop
 
-    def all_ok(x):
-        try:
-            propagate(tess, x)
-            return True
-        except ValueError:
-            return False
-
-    c_all = top(all_ok)
+    c_all = feasible_top(tess, tol)
     cache[tol] = (c_loop, c_all)
     return c_loop, c_all
 

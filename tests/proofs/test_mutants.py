@@ -47,7 +47,12 @@ def full(baseline, printed_before):
     """One full mutant run: (exit status, JSON rows)."""
     out = io.StringIO()
     code = M.main(as_json=True, out=out, lemmas=LEMMAS, baseline=baseline)
-    return code, json.loads(out.getvalue())
+    public = json.loads(out.getvalue())
+    # the JSON objects: id, how many mutants, how many caught; the details as the rows
+    assert all({"id", "mutants", "caught"} <= set(r) for r in public)
+    assert all(r["mutants"] == len(r["details"]) and r["caught"] <= r["mutants"] for r in public)
+    rows = [dict(r, mutants=r["details"], caught=r["ok"]) for r in public]
+    return code, rows
 
 
 def test_every_proved_step_has_a_mutant_or_a_reason(baseline):
@@ -93,12 +98,13 @@ def test_main_exit_status_and_table(full, baseline):
     text = out.getvalue()
     n = len(M.registry())
     assert f"{n} mutants, {n} caught, 0 survived" in text
-    assert "no mutant needed" in text and "spring.delta" in text
+    assert "no mutant needed" in text and "spring.delta" in text and "area.dome" in text
     # one lemma without uncovered steps, baseline made by main itself: exit status 0, rows of
     # that lemma only, with the statuses of the runner's normal run
     out = io.StringIO()
     assert M.main(["area"], as_json=True, out=out, lemmas=LEMMAS) == 0
     area = json.loads(out.getvalue())
+    assert all(r["caught"] == r["mutants"] for r in area)
     assert [(r["id"], r["status"]) for r in area] == \
         [(r.id, r.status) for r in baseline if r.lemma == "area"]
     with pytest.raises(ValueError, match="lemmas must be"):
