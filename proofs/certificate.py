@@ -21,16 +21,29 @@ minus the points with L - F <= margin) by boxes with verdicts
 
 so N > 0 and D > 0 at every convex void of the domain.
 
+N is bounded below through its exact decomposition (verified here as a polynomial identity in
+the sines and cosines of F, L, th1, th2, reduced modulo their four Pythagorean relations, with
+tan F and m free)
+
+    N = 4 s1^2 s2^2 Q + (s1^2 - s2^2)^2 (sin^2 L - sin^2 F),
+    Q = sin^2F tan^2F cos^2L m^2 + cos^2F sin^2L S12^2,
+
+so at every point with L >= F (both in (0, pi/2), hence sin^2 L >= sin^2 F) N >= 4 s1^2 s2^2 Q:
+"N > 0" of a box is the ball bound 4 s1^2 s2^2 Q > 0 at both L ends (Q is affine in sin^2 L).
+This takes the vanishing factor s1^2 s2^2 (th1 -> 0, pi; th2 -> 0, -pi) and the cancellation
+at th1 - th2 -> pi (t2 -> 0) out of the enclosure.
+
 How the checker re-establishes a verdict (python-flint ``arb`` balls, 64 bits, precision
 restored afterwards).  On the domain, 0 < L < pi/2 (checked), so u = sin^2 L increases with L;
 N and D are affine in u, hence their extremes over a box are at L = L_lo or L = L_hi.  M and
 G decrease in L (tan F > 0, m > 0 since sin th1 > 0 > sin th2, cos L decreases, sin L
-increases).  A box's points with L - F >= margin have L >= F_lo + margin, so the lower L end
+increases); Q too is affine in u.  A box's points with L - F >= margin have L >= F_lo + margin, so the lower L end
 used is max(L_lo, F_lo + margin); a box with L - F <= margin everywhere holds no point of the
 domain (its verdict holds vacuously).  At a fixed L, a function f of (F, th1, th2) is enclosed
 over the box by the mean-value form f(c) + sum_i df/dx_i(X) (X_i - c_i), intersected with the plain ball value;
 the derivatives are computed by forward differentiation in ball arithmetic, sin and cos over
-an interval by their end values and the extremes +-1 inside.
+an interval by their end values and the extremes +-1 inside; squares and products of
+non-negative factors as intervals [product of lower ends, product of upper ends].
 
 Cover.  The boxes must tile the domain box exactly: all endpoints are binary floats, compared
 exactly; the tiling is checked by recursive guillotine cuts (a cut at x_d = c is valid when
@@ -247,12 +260,32 @@ class _D:
 
 
 def _square(v):
-    """v^2; for a ball containing 0 the tight [0, max|v|^2]."""
+    """v^2 as the interval [min v^2, max v^2] (for a ball containing 0: [0, max v^2])."""
     if isinstance(v, _D):
         return _D(_square(v.x), tuple(2 * v.x * a for a in v.g))
-    if v.contains(0) and not v.is_exact():
+    if v.is_exact():
+        return v * v
+    if v.contains(0):
         return arb(0).union(v.abs_upper() ** 2)
-    return v * v
+    lo, hi = (v.lower(), v.upper()) if v > 0 else (-v.upper(), -v.lower())
+    return (lo * lo).union(hi * hi)      # [min v^2, max v^2]: tighter than the ball v * v
+
+
+def _pos_mul(*fs):
+    """The product of balls (or _D values) that are all >= 0 (squares, and products or positive
+    combinations of squares: the only use), its value enclosed as the
+    interval [prod of lower ends, prod of upper ends] (tighter than the ball product)."""
+    out = fs[0]
+    for f in fs[1:]:
+        out = out * f
+    vals = [f.x if isinstance(f, _D) else f for f in fs]
+    lo, hi = arb(1), arb(1)
+    for v in vals:     # each factor is >= 0 by construction (a square, or made of squares)
+        lo, hi = lo * max(v.lower(), arb(0)), hi * v.upper()
+    tight = lo.union(hi)
+    if isinstance(out, _D):
+        return _D(out.x.intersection(tight), out.g)
+    return out.intersection(tight)
 
 
 def _root(v):
@@ -303,12 +336,12 @@ def _eq_tfi(F, A, B, grad):
     t1 = (4 * _square(sf) * _square(tf) * _square(m) * _square(s1) * _square(s2)
           - _square(sf) * _square(_square(s1) - _square(s2)))
     t2 = _square(cf) * (2 * _square(s1) - _square(S) + 2 * _square(s2)) * _square(S)
-    t3 = _square(sf) * _square(m)
-    t4 = -_square(cf) * _square(S)
+    t3 = _pos_mul(_square(sf), _square(m))
+    t4 = -_pos_mul(_square(cf), _square(S))
     # N = 4 s1^2 s2^2 Q + (s1^2 - s2^2)^2 (sin^2 L - sin^2 F), Q = qa cos^2 L + qb sin^2 L
-    qa = _square(sf) * _square(tf) * _square(m)
-    qb = _square(cf) * _square(S)
-    s12 = _square(s1) * _square(s2)
+    qa = _pos_mul(_square(sf), _square(tf), _square(m))
+    qb = _pos_mul(_square(cf), _square(S))
+    s12 = _pos_mul(_square(s1), _square(s2))
     return t1, t2, t3, t4, m, tf, S, qa, qb, (s12.x if isinstance(s12, _D) else s12)
 
 
@@ -342,7 +375,8 @@ class _Box:
 
     def N_lower(self, L):
         """4 s1^2 s2^2 Q at L: a lower bound of N at the box's points with this L >= F."""
-        return 4 * self.X[9] * self._enclose(lambda q, s, c: q[7] * (c * c) + q[8] * (s * s), L)
+        q = self._enclose(lambda q, s, c: q[7] * (c * c) + q[8] * (s * s), L)
+        return 4 * _pos_mul(self.X[9], q)
 
     def M(self, L):
         return self.X[5].x * arb(L).cos() * self.X[4].x
@@ -463,7 +497,8 @@ def check(doc):
             counts[v] += 1
     dtext = ", ".join(f"{n}=[{dom[n][0]!r}, {dom[n][1]!r}]" for n in NAMES)
     return True, (f"verified: {len(boxes)} boxes tile {dtext} exactly ({counts}); N > 0 and "
-                  f"D > 0 at every convex void with L - F > {margin!r} there")
+                  f"D > 0 at every convex void with L - F > {margin!r} there (identities for "
+                  f"N and D checked exactly)")
 
 
 def check_file(path):

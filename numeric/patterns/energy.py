@@ -55,6 +55,8 @@ from numeric.patterns.energy_network import SPRING_PAIRS, SpringNetwork
 from numeric.patterns.energy_polish import polish_state
 from numeric.patterns.energy_progress import path_progress
 from numeric.patterns.energy_records import EnergyConfiguration, EnergyRecord, energy_from_json
+from numeric.patterns.errors import DeploymentDomainError
+from numeric.patterns.overlap import InadmissibleError, deepest_overlap
 
 __all__ = [
     "SPRING_PAIRS",
@@ -66,6 +68,7 @@ __all__ = [
     "energy_from_json",
     "eta",
     "ConvergenceError",
+    "InadmissibleError",
     "MODELS",
     "MAX_STATES",
 ]
@@ -260,8 +263,33 @@ def _as_model(obj):
     return SpringModel.from_tessellation(obj)
 
 
+def _feasible_top(tess):
+    """c_r of a Tessellation (None for a SpringModel or anything without a feasible range)."""
+    fr = getattr(tess, "feasible_range", None)
+    if not callable(fr) or isinstance(tess, SpringModel):
+        return None
+    return float(fr()[1])
+
+
+def _range_note(tess, c):
+    """Text naming the feasible range when the state ``c`` lies beyond it, else ''."""
+    top = _feasible_top(tess)
+    if top is None or not float(c) > top:
+        return ""
+    return (f"; cos_omega = {float(c)!r} lies beyond the feasible range [-1, c_r = {top!r}] "
+            f"of this {tess.M} x {tess.N} pattern (no rigid-panel deployment exists there)")
+
+
+def _inadmissible(tess, c, depth, pair, ids):
+    who = "" if pair is None else f"panels {ids[pair[0]]} and {ids[pair[1]]} "
+    return InadmissibleError(
+        f"the energy-path state cos_omega = {float(c)!r} is not admissible: {who}"
+        f"interpenetrate by a depth of {depth:.6g} (largest panel overlap)"
+        + _range_note(tess, c))
+
+
 def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, progress=True,
-                configurations=True, spectrum=0):
+                configurations=True, spectrum=0, admissible=False):
     """Energy along the deployment path from cos(omega) = -1 (SM Sec. VI).
 
     Parameters
@@ -283,10 +311,14 @@ def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, pr
         of the Lagrangian (``record.extra["spectrum"]``) and of its restriction to the
         constraint tangent space (``record.extra["spectrum_constrained"]``), see
         :func:`hessian_spectrum`.
+    admissible : bool; True raises :class:`InadmissibleError` (a ValueError) naming the
+        state and the depth at the first state whose panels interpenetrate
+        (``record.overlap > 0``; every record carries ``overlap``).
 
     Returns a list of :class:`EnergyRecord`, one per requested cos(omega).  Bad arguments
     raise ``ValueError`` naming the argument; a continuation that cannot reach a state
-    raises :class:`ConvergenceError` (also a ValueError).
+    raises :class:`ConvergenceError` (also a ValueError).  For a Tessellation, errors at
+    states beyond its feasible range ``[-1, c_r]`` (``tess.feasible_range()``) name it.
     """
     model = check_model(model)
     dps = dps_arg(dps)
@@ -294,27 +326,37 @@ def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, pr
     polish = polish_indices(polish, len(cos_list))
     configurations = flag(configurations, "configurations")
     spectrum = count(spectrum, "spectrum", 0)
+    admissible = flag(admissible, "admissible")
     if not (progress is None or callable(progress) or isinstance(progress, (bool, np.bool_))):
         raise ValueError(f"progress must be True, False, None or a callable f(cos_omega), "
                          f"got {progress!r}")
     if model == "single-spring":
-        return _single_spring_path(tess, cos_list, exact_list, dps)
+        return _single_spring_path(tess, cos_list, exact_list, dps, admissible)
     m = _as_model(tess)
     targets = [math.pi - math.acos(c) for c in cos_list]
     update, bar = path_progress(progress, targets)
     try:
         return _multispring_path(m, cos_list, exact_list, targets, dps, polish, update, bar,
-                                 configurations, spectrum)
+                                 configurations, spectrum, admissible, tess)
+    except ConvergenceError as exc:
+        note = _range_note(tess, max(cos_list))
+        if not note:
+            raise
+        raise ConvergenceError(f"{exc}{note}") from None
     finally:
         if bar is not None:
             bar.close()
 
 
 def _multispring_path(m, cos_list, exact_list, targets, dps, polish, update, bar,
-                      configurations, spectrum):
+                      configurations, spectrum, admissible, tess):
     out = []
+    ids = m.meta.get("panel_ids") or [[p, 0] for p in range(m.P)]
     for idx, (c, (tgt, Y, lam, info)) in enumerate(zip(cos_list, m.follow(targets,
                                                                           progress=update))):
+        depth, pair = deepest_overlap(Y[m.corner_vertex], m.K)
+        if admissible and depth > 0:
+            raise _inadmissible(tess, c, depth, pair, ids)
         E = m.energy(Y)
         res = abs(m.eta(Y) - c)
         stat = info["stationarity"]
@@ -332,13 +374,13 @@ def _multispring_path(m, cos_list, exact_list, targets, dps, polish, update, bar
             extra["spectrum_constrained"] = _spectrum(m, tgt, spectrum, Y, lam_f, True)
         out.append(EnergyRecord(cos_omega=c, energy=E, constraint_residual=res,
                                 stationarity=stat, configuration=conf, multiplier=lam,
-                                iterations=info["iterations"], extra=extra))
+                                iterations=info["iterations"], extra=extra, overlap=depth))
         if bar is not None:
             bar.state_done()
     return out
 
 
-def _single_spring_path(tess, cos_list, exact_list, dps):
+def _single_spring_path(tess, cos_list, exact_list, dps, admissible):
     from numeric.slits.spring import single_spring_energy
 
     if getattr(tess, "M", None) != 3 or getattr(tess, "N", None) != 3 \
@@ -349,8 +391,19 @@ def _single_spring_path(tess, cos_list, exact_list, dps):
     out = []
     for c, ex in zip(cos_list, exact_list):
         E = single_spring_energy(slits, c if dps is None else ex, dps=dps)
+        try:
+            corners = tess.deploy(c).corners
+        except DeploymentDomainError:
+            corners = None
+        except (AttributeError, TypeError) as exc:
+            raise ValueError(f"tess.deploy({c}) does not give a configuration with corners: "
+                             f"{exc}") from None
+        depth, pair = (math.inf, None) if corners is None else \
+            deepest_overlap(corners, number_as_float(tess.K, "tess.K", "[0, inf)"))
+        if admissible and depth > 0:
+            raise _inadmissible(tess, c, depth, pair, tess.panel_ids)
         out.append(EnergyRecord(cos_omega=c, energy=E, constraint_residual=0.0,
-                                stationarity=0.0, configuration=None))
+                                stationarity=0.0, configuration=None, overlap=depth))
     return out
 
 

@@ -92,8 +92,12 @@ class EnergyRecord:
     the Lagrangian: the optimiser's first-order measure), configuration (with to_json()),
     multiplier (Lagrange multiplier of the angle constraint theta = pi - omega, so that
     dE/domega = lambda along the path), iterations (Newton iterations of the last corrector).
+    overlap: the largest penetration depth between two panels of the state (a length, 0.0
+    when none: :func:`numeric.patterns.overlap.overlap` on the panel corners).
     For ``model="single-spring"`` (a closed form, no optimisation) constraint_residual and
-    stationarity are 0 by construction and configuration is None.
+    stationarity are 0 by construction, configuration is None and overlap is that of the
+    rigid-panel relaxed deployment ``tess.deploy(cos_omega)`` (``inf`` beyond the feasible
+    range, where none exists).
     """
 
     cos_omega: float
@@ -104,13 +108,14 @@ class EnergyRecord:
     multiplier: float = 0.0
     iterations: int = 0
     extra: dict = field(default_factory=dict)
+    overlap: float = 0.0
 
     def as_dict(self):
         """The numbers of the record as floats (no configuration, no extra)."""
         return dict(cos_omega=_num(self.cos_omega), energy=_num(self.energy),
                     constraint_residual=_num(self.constraint_residual),
                     stationarity=_num(self.stationarity), multiplier=_num(self.multiplier),
-                    iterations=self.iterations)
+                    iterations=self.iterations, overlap=float(self.overlap))
 
 
 def energy_from_json(doc):

@@ -9,6 +9,8 @@ state count other than 1 or 2), i.e. a failure of the search, not a bad input.
 ``DeploymentDomainError``      cos(omega) outside [-1, 1] or the feasible domain
 ``FloppyTessellationError``    every cos(omega) of the feasible domain is compatible
 ``DesignError``                the design problem eq:supp-sp-opt-loop failed
+``InadmissibleError``          panels interpenetrate (``admissible=True``; defined in
+                               :mod:`numeric.patterns.overlap`)
 =============================  ==========================================================
 """
 from __future__ import annotations

@@ -12,9 +12,12 @@ Method
   mean of the corners, radius: the largest chord from it to a corner) intersect; these pairs
   come from a KD-tree of the centres (``scipy.spatial.cKDTree``), so the work grows like P.
 * *Projection.*  Each pair is mapped by the gnomonic (central) projection to the tangent
-  plane at the normalised mean of its eight corners: great circles map to straight lines, so
+  plane at the normalised mean of its eight corners (or, if some corner is farther from
+  the rim of the hemisphere about it, the mean of one panel's corners or of all corners of
+  the configuration, whichever keeps all eight corners farthest inside): great circles
+  map to straight lines, so
   the two panels become plane quadrilaterals (valid while the pair lies in the open
-  hemisphere around that point; a pair reaching within 6 degrees of its rim raises
+  hemisphere around that point, which is geodesically convex; a pair reaching its rim raises
   ``ValueError``).  For ``K = 0`` the corners are written in an orthonormal frame of their
   common plane.
 * *Depth.*  Separating-axis test of the two convex hulls in that plane: on every edge
@@ -26,6 +29,12 @@ Method
   the pair's projected mean at the middle of the overlap interval (first-order exact: the
   gnomonic map is an isometry at the tangent point and its distortion over a panel of size
   ``s`` is ``O(K s^2)``).  For ``K = 0`` the depth is ``d`` itself.
+* *Large panels.*  A pair that no such tangent point keeps inside one open hemisphere
+  (panels of a pattern close to a hemisphere, deployed) is split into its 4 x 4 pairs of
+  geodesic sub-quadrilaterals (edge midpoints joined to the panel's mean, up to three
+  times); its depth is the largest depth of those sub-pairs: zero exactly when the panels
+  do not overlap, and of the size of the true depth (the first-order scaling above is not
+  exact for sub-panels of tens of degrees).
 * *Tolerance.*  Panels sharing a hinge vertex touch at a point, and at the compact state
   panels across a closed slit share an edge; such contacts give ``d`` of the order of the
   rounding error.  Depths up to ``tol`` times the median panel edge length count as 0.
@@ -45,8 +54,9 @@ __all__ = ["InadmissibleError", "overlap", "deepest_overlap", "DEFAULT_TOL"]
 #: depths up to DEFAULT_TOL x (median panel edge) are contacts, not overlaps
 DEFAULT_TOL = 1e-9
 
-#: smallest cosine between the tangent point of a pair and any of its corners (84 degrees)
-_MIN_COS = math.cos(math.radians(84.0))
+#: smallest cosine between the tangent point of a pair and any of its corners: the pair
+#: must lie in the open hemisphere about that point (gnomonic coordinates up to 1e6)
+_MIN_COS = 1e-6
 
 
 class InadmissibleError(ValueError):
@@ -106,24 +116,67 @@ def _sat(A, B):
     return depth, Nrm[rows, k], mid
 
 
-def _pair_depths(C, K, pairs):
-    """Depth (a length) of every candidate pair (i, j) of rows of ``pairs``."""
-    if K == 0:
-        raise AssertionError("planar pairs are handled by _planar_depths")
+def _split(Q):
+    """The four geodesic sub-quadrilaterals (4n, 4, 3) of unit quadrilaterals Q (n, 4, 3):
+    edge midpoints joined to the normalised mean (their union is the panel)."""
+    unit = lambda X: X / np.linalg.norm(X, axis=-1, keepdims=True)
+    m = unit(Q + np.roll(Q, -1, axis=1))                            # m[k]: mid of k, k+1
+    o = unit(Q.sum(axis=1))
+    subs = [np.stack([Q[:, k], m[:, k], o, m[:, k - 1]], axis=1) for k in range(4)]
+    return np.stack(subs, axis=1).reshape(-1, 4, 3)
+
+
+def _pair_depths(C, K, pairs, level=0):
+    """Depth (a length) of every candidate pair (i, j) of rows of ``pairs``.  A pair that
+    no tangent point keeps inside one open hemisphere is split into its 4 x 4 pairs of
+    sub-quadrilaterals (:func:`_split`, up to three times); its depth is then the largest
+    depth of the sub-pairs (zero exactly when the panels do not overlap)."""
     R = 1.0 / math.sqrt(K)
     U = C / np.linalg.norm(C, axis=2, keepdims=True)                # unit corners
     UA, UB = U[pairs[:, 0]], U[pairs[:, 1]]
-    n = UA.sum(axis=1) + UB.sum(axis=1)
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    U8 = np.concatenate([UA, UB], axis=1)                           # (n, 8, 3)
+    whole = U.reshape(-1, 3).sum(axis=0)
+    cands = [U8.sum(axis=1), UA.sum(axis=1), UB.sum(axis=1), np.broadcast_to(whole, (len(UA), 3))]
+    best, n = None, None
+    for cand in cands:            # tangent point: the candidate farthest from the rim
+        norm = np.linalg.norm(cand, axis=1, keepdims=True)
+        cand = cand / np.where(norm > 0, norm, 1.0)
+        low = np.einsum("nkd,nd->nk", U8, cand).min(axis=1)
+        if best is None:
+            best, n = low, cand
+        else:
+            take = low > best
+            best, n = np.where(take, low, best), np.where(take[:, None], cand, n)
     ref = np.where(np.abs(n[:, :1]) < 0.9, np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]))
     e1 = np.cross(n, ref)
     e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
     e2 = np.cross(n, e1)
-    dots = np.concatenate([np.einsum("nkd,nd->nk", UA, n), np.einsum("nkd,nd->nk", UB, n)], 1)
-    if dots.size and dots.min() <= _MIN_COS:
-        raise ValueError("two neighbouring panels span more than a hemisphere less 6 degrees: "
-                         "the gnomonic projection of the pair is not valid (panels too large "
-                         "for the sphere)")
+    out = np.zeros(len(pairs))
+    bad = best <= _MIN_COS
+    if np.any(bad):
+        if level >= 3:
+            raise ValueError("corners: two neighbouring panels do not lie in one open "
+                             "hemisphere, so the gnomonic projection of the pair is not valid "
+                             "(panels too large for the sphere)")
+        nb = int(bad.sum())
+        sub = np.concatenate([_split(UA[bad]).reshape(nb, 4, 4, 3),
+                              _split(UB[bad]).reshape(nb, 4, 4, 3)], axis=1)  # (nb, 8, 4, 3)
+        ia, ib = np.meshgrid(np.arange(4), np.arange(4, 8), indexing="ij")
+        base = 8 * np.arange(nb)[:, None]
+        sp = np.stack([(base + ia.ravel()).ravel(), (base + ib.ravel()).ravel()], axis=1)
+        flat = sub.reshape(-1, 4, 3)
+        cen = flat.mean(axis=1)
+        rad = np.linalg.norm(flat - cen[:, None, :], axis=2).max(axis=1)
+        near = np.linalg.norm(cen[sp[:, 0]] - cen[sp[:, 1]], axis=1) \
+            <= (rad[sp[:, 0]] + rad[sp[:, 1]]) * (1 + 1e-9) + 1e-12
+        dsub = np.zeros(len(sp))
+        if np.any(near):          # only sub-pairs whose bounding spheres meet
+            dsub[near] = _pair_depths(R * flat, K, sp[near], level + 1)
+        out[bad] = dsub.reshape(nb, 16).max(axis=1)
+        good = ~bad
+        if np.any(good):
+            out[good] = _pair_depths(C, K, pairs[good], level)
+        return out
 
     def chart(Uc):
         d = np.einsum("nkd,nd->nk", Uc, n)
@@ -132,7 +185,6 @@ def _pair_depths(C, K, pairs):
 
     A, B = _hull_order(chart(UA)), _hull_order(chart(UB))
     d, ax, mid = _sat(A, B)
-    out = np.zeros(len(pairs))
     hit = d > 0
     if np.any(hit):
         m0 = 0.5 * (A[hit].mean(axis=1) + B[hit].mean(axis=1))

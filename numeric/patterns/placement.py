@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from numeric.input.numbers import real_input_float
 from numeric.input.precision import result, to_ctx, working
 from numeric.patterns.errors import DeploymentDomainError
 from numeric.patterns.inputs import dps_arg, pattern_arg
@@ -155,7 +156,8 @@ class Configuration:
     ``overlap`` (the largest penetration depth between any two panels, a length, 0.0 when
     none: :func:`numeric.patterns.overlap.overlap`) and ``overlap_off_gaps`` (the same
     without the pairs of panels split by a disconnected hinge, whose misfit at an
-    incompatible state is the residual and may push one panel into the other).
+    incompatible state is the residual and may push one panel into the other; with large
+    panels the misfit can also push them into their other neighbours at that vertex).
     """
 
     def __init__(self, tess, cos_omega, dps, angles, transforms, corners, residuals,
@@ -264,6 +266,10 @@ def deploy(tess, cos_omega, dps=None, admissible=False):
     try:
         cos_omega = cos_input(cos_omega, "cos(omega)", dps)
     except DeploymentDomainError as exc:
+        try:                                # a real number outside [-1, 1]: name the range
+            real_input_float(cos_omega, "cos_omega", "[-1, 1]")
+        except ValueError:
+            raise exc from None             # not a real number at all
         raise DeploymentDomainError(f"cos_omega must be in the feasible range "
                                     f"{range_text(tess)}: {exc}") from None
     if dps is not None and (tess.dps is None or tess.dps < dps):

@@ -53,7 +53,7 @@ from flint import arb
 
 from numeric.input.numbers import real_input_float
 
-__all__ = ["certify_convexity", "subdivide", "summarise", "NAMES", "FULL_DOMAIN", "DEFAULT_DOMAIN",
+__all__ = ["certify_convexity", "subdivide", "step", "summarise", "NAMES", "FULL_DOMAIN", "DEFAULT_DOMAIN",
            "TINY_DOMAIN", "FULL_BOX", "DEFAULT_BOX", "DEFAULT_MARGIN", "BOUNDARY_TOL", "EDGES",
            "VERDICTS", "PREC", "check_domain", "evaluate_box", "check_options"]
 
@@ -155,14 +155,36 @@ class _Jet:
 
 
 def _sq_ball(x):
-    """x^2 for a ball, tight also when the ball contains 0."""
-    return arb(0).union(x.abs_upper() ** 2) if x.contains(0) and not x.is_exact() else x * x
+    """x^2 for a ball as the interval [min |x|^2, max |x|^2] (the ball product x * x is wider:
+    it does not know both factors are the same number)."""
+    if x.is_exact():
+        return x * x
+    if x.contains(0):
+        return arb(0).union(x.abs_upper() ** 2)
+    a, b = (x.lower(), x.upper()) if x > 0 else (-x.upper(), -x.lower())
+    return (a * a).union(b * b)
 
 
 def _sq(x):
     if isinstance(x, _Jet):
         return _Jet(_sq_ball(x.v), [2 * x.v * a for a in x.d])
     return _sq_ball(x)
+
+
+def _prod_pos(*fs):
+    """Product of balls or jets whose values are all >= 0 (squares and products or positive
+    combinations of squares); the value is intersected with the
+    interval [prod of lower ends, prod of upper ends] (the ball product alone is wider)."""
+    out = fs[0]
+    for f in fs[1:]:
+        out = out * f
+    vals = [f.v if isinstance(f, _Jet) else f for f in fs]
+    lo, hi = arb(1), arb(1)
+    for v in vals:     # each factor is >= 0 by construction (a square, or made of squares)
+        lo, hi = lo * max(v.lower(), arb(0)), hi * v.upper()
+    if isinstance(out, _Jet):
+        return _Jet(out.v.intersection(lo.union(hi)), out.d)
+    return out.intersection(lo.union(hi))
 
 
 def _sqrt(x):
@@ -221,13 +243,13 @@ def _quantities(box, jets):
     sF2, m2, a2, b2, S2 = _sq(sF), _sq(m), _sq(s1), _sq(s2), _sq(S12)
     t1 = 4 * sF2 * _sq(tF) * m2 * a2 * b2 - sF2 * _sq(a2 - b2)
     t2 = cF2 * (2 * a2 - S2 + 2 * b2) * S2
-    t3 = sF2 * m2
-    t4 = -cF2 * S2
+    t3 = _prod_pos(sF2, m2)
+    t4 = -_prod_pos(cF2, S2)
     # N = 4 s1^2 s2^2 Q + (s1^2 - s2^2)^2 (sin^2 L - sin^2 F), Q = qa cos^2 L + qb sin^2 L
-    qa = sF2 * _sq(tF) * m2
-    qb = cF2 * S2
+    qa = _prod_pos(sF2, _sq(tF), m2)
+    qb = _prod_pos(cF2, S2)
     return {"t1": t1, "t2": t2, "t3": t3, "t4": t4, "m": m, "tF": tF, "S12": S12,
-            "qa": qa, "qb": qb, "A": a2 * b2}
+            "qa": qa, "qb": qb, "A": _prod_pos(a2, b2)}
 
 
 def _ball(lo, hi):
@@ -287,7 +309,7 @@ def evaluate_box(box, margin=None):
                 out[f"w{name}_{key}"] = [(abs(float(g.mid())) + float(g.rad())) * ri
                                          for g, ri in zip(jet.d, r)]
             A = qj["A"].v if isinstance(qj["A"], _Jet) else qj["A"]
-            out[f"Nb_{key}"] = 4 * A * out[f"Q_{key}"]
+            out[f"Nb_{key}"] = 4 * _prod_pos(A, out[f"Q_{key}"])
             out[f"G_{key}"] = _convexity(qj, qc, sl, cl, dx)
             if key == "hi":
                 out["M"] = qj["tF"].v * cl * qj["m"].v
@@ -452,35 +474,45 @@ def check_options(max_depth, max_boxes, progress, boundary_tol, margin):
     return _margin(margin)
 
 
-def subdivide(dom, margin, boundary_tol, max_depth, max_boxes, progress=None):
+def step(b, depth, margin, boundary_tol, max_depth):
+    """One step of the subdivision: (record, None) for a box with a verdict (or "unresolved"
+    at ``max_depth``), else (None, its two halves)."""
+    verdict, info = _decide(b, margin, boundary_tol)
+    halves = None
+    if verdict is None and depth < max_depth:
+        halves = _bisect(b, info)
+    if halves is not None:
+        return None, halves
+    rec = {n: [b[n][0], b[n][1]] for n in NAMES}
+    if verdict is None:
+        rec.update(verdict="unresolved", reason=f"undecided after {depth} bisections")
+    else:
+        rec.update(verdict=verdict, **info)
+    return rec, None
+
+
+def subdivide(dom, margin, boundary_tol, max_depth, max_boxes, progress=None, depth=0):
     """(box records, stats) of the adaptive bisection of ``dom`` (checked floats, see
-    :func:`check_domain`; options as for :func:`certify_convexity`, already checked).  The
-    records are JSON-ready: ``{F: [lo, hi], ..., verdict, reason, ...}``."""
+    :func:`check_domain`; options as for :func:`certify_convexity`, already checked), which
+    is ``depth`` bisections below the certified domain.  The records are JSON-ready:
+    ``{F: [lo, hi], ..., verdict, reason, ...}``."""
     t0 = time.perf_counter()
     total = _volume(dom)
     done = Fraction(0)
-    stack = [(dom, 0)]
+    stack = [(dom, depth)]
     boxes, stats = [], {"evaluated": 0, "max_depth": 0}
     last = t0
     while stack:
         b, depth = stack.pop()
         stats["evaluated"] += 1
         stats["max_depth"] = max(stats["max_depth"], depth)
-        verdict, info = _decide(b, margin, boundary_tol)
-        halves = None
-        if verdict is None and depth < max_depth:
-            halves = _bisect(b, info)
+        rec, halves = step(b, depth, margin, boundary_tol, max_depth)
         if halves is not None:
             if len(boxes) + len(stack) + 2 > max_boxes:
                 raise ValueError(f"more than max_boxes = {max_boxes} boxes needed; "
                                  "certify a smaller box or raise max_boxes")
             stack.extend((h, depth + 1) for h in reversed(halves))
             continue
-        rec = {n: [b[n][0], b[n][1]] for n in NAMES}
-        if verdict is None:
-            rec.update(verdict="unresolved", reason=f"undecided after {depth} bisections")
-        else:
-            rec.update(verdict=verdict, **info)
         boxes.append(rec)
         done += _volume(b)
         now = time.perf_counter()

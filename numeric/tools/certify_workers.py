@@ -1,8 +1,8 @@
 """The convexity certificate (SM Sec. III, eq:supp-sp-ddgp) on a dask.distributed cluster.
 
-The domain is cut into 2^k top-level sub-boxes (bisections at the rounded midpoint, each along
-the coordinate widest relative to the lemma's domain, so the parts tile the domain exactly);
-each part is subdivided by :func:`numeric.tools.certify_boxes.subdivide` on a worker, and the
+The top of the subdivision tree is grown here, breadth first, until 2^k boxes are left to
+subdivide (the same bisections as the serial run, so the parts tile the domain exactly and
+the certificate has the same boxes); each part is subdivided by :func:`numeric.tools.certify_boxes.subdivide` on a worker, and the
 box lists are merged into one certificate, the same document as the serial
 :func:`numeric.tools.certify_boxes.certify_convexity` gives (its boxes in another order).  The
 cluster is a local one of ``workers`` processes (one thread each, no dashboard, on 127.0.0.1;
@@ -13,9 +13,11 @@ from __future__ import annotations
 import math
 import time
 
-from numeric.tools.certify_boxes import (_DOMAIN_WIDTH, BOUNDARY_TOL, DEFAULT_DOMAIN,
-                                         DEFAULT_MARGIN, NAMES, _bisect, check_domain,
-                                         check_options, subdivide, summarise)
+from collections import deque
+
+from numeric.tools.certify_boxes import (BOUNDARY_TOL, DEFAULT_DOMAIN, DEFAULT_MARGIN,
+                                         check_domain, check_options, step, subdivide,
+                                         summarise)
 
 __all__ = ["certify_on_cluster", "split_domain", "ClusterError", "MAX_SPLIT"]
 
@@ -28,26 +30,31 @@ class ClusterError(RuntimeError):
     times, the work cancelled, or the workers cannot import the package)."""
 
 
-def split_domain(dom, k):
-    """2^k boxes tiling ``dom`` ({name: (lo, hi)} of floats) exactly: k rounds of bisection
-    of every part, each along its coordinate widest relative to the lemma's domain (a part
-    too narrow to halve is kept whole, so fewer parts may come back)."""
-    if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k <= MAX_SPLIT:
-        raise ValueError(f"split must be an integer in [0, {MAX_SPLIT}], got {k!r}")
-    parts = [dict(dom)]
-    for _ in range(k):
-        nxt = []
-        for b in parts:
-            axis = max(NAMES, key=lambda n: (b[n][1] - b[n][0]) / _DOMAIN_WIDTH[n])
-            halves = _bisect(b, axis)
-            nxt.extend(halves if halves is not None else [b])
-        parts = nxt
-    return parts
+def split_domain(dom, parts, margin, boundary_tol, max_depth, max_boxes):
+    """The top of the serial subdivision of ``dom``, breadth first, until at least ``parts``
+    boxes are still to subdivide: (records of the boxes decided on the way, [(box, depth)]
+    to subdivide, evaluations done).  The same bisections as the serial run, so the
+    certificate has the same boxes."""
+    if isinstance(parts, bool) or not isinstance(parts, int) or not 1 <= parts <= 2 ** MAX_SPLIT:
+        raise ValueError(f"parts must be an integer in [1, 2^{MAX_SPLIT}], got {parts!r}")
+    todo, recs, evaluated = deque([(dict(dom), 0)]), [], 0
+    while todo and len(todo) < parts:
+        b, depth = todo.popleft()
+        evaluated += 1
+        rec, halves = step(b, depth, margin, boundary_tol, max_depth)
+        if halves is None:
+            recs.append(rec)
+        elif len(recs) + len(todo) + 2 > max_boxes:
+            raise ValueError(f"more than max_boxes = {max_boxes} boxes needed; "
+                             "certify a smaller box or raise max_boxes")
+        else:
+            todo.extend((h, depth + 1) for h in halves)
+    return recs, list(todo), evaluated
 
 
-def _certify_part(part, margin, boundary_tol, max_depth, max_boxes):
+def _certify_part(part, depth, margin, boundary_tol, max_depth, max_boxes):
     """One top-level part on a worker: (box records, stats)."""
-    return subdivide(part, margin, boundary_tol, max_depth, max_boxes)
+    return subdivide(part, margin, boundary_tol, max_depth, max_boxes, depth=depth)
 
 
 def certify_on_cluster(box=None, workers=2, scheduler=None, split=None, max_depth=60,
@@ -68,20 +75,22 @@ def certify_on_cluster(box=None, workers=2, scheduler=None, split=None, max_dept
     if scheduler is not None and not isinstance(scheduler, str):
         raise ValueError(f"scheduler must be an address such as 'tcp://127.0.0.1:8786', "
                          f"got {scheduler!r}")
-    if split is not None:
-        split_domain(DEFAULT_DOMAIN, split)          # checks split
+    if split is not None and (isinstance(split, bool) or not isinstance(split, int)
+                              or not 0 <= split <= MAX_SPLIT):
+        raise ValueError(f"split must be an integer in [0, {MAX_SPLIT}], got {split!r}")
     dom = check_domain(DEFAULT_DOMAIN if box is None else box, margin)
     t0 = time.perf_counter()
     with _client(workers, scheduler) as client:
         nthreads = max(sum(client.nthreads().values()), 1)
         k = split if split is not None else min(MAX_SPLIT, math.ceil(math.log2(8 * nthreads)))
-        parts = split_domain(dom, k)
+        boxes, parts, evaluated = split_domain(dom, 2 ** k, margin, boundary_tol, max_depth,
+                                               max_boxes)
         results = _gather(client, parts, (margin, boundary_tol, max_depth, max_boxes), progress)
-    boxes, stats = [], {"evaluated": 0, "max_depth": 0}
+    stats = {"evaluated": evaluated, "max_depth": max((d for _, d in parts), default=0)}
     for recs, st in results:
         boxes.extend(recs)
         stats["evaluated"] += st["evaluated"]
-        stats["max_depth"] = max(stats["max_depth"], st["max_depth"] + k)
+        stats["max_depth"] = max(stats["max_depth"], st["max_depth"])
     stats.update(parts=len(parts), nthreads=nthreads)
     return summarise(dom, margin, boxes, stats, time.perf_counter() - t0)
 
@@ -93,7 +102,8 @@ def _gather(client, parts, opts, progress):
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
 
-    futs = {client.submit(_certify_part, p, *opts, pure=False): i for i, p in enumerate(parts)}
+    futs = {client.submit(_certify_part, p, d, *opts, pure=False): i
+            for i, (p, d) in enumerate(parts)}
     out = [None] * len(parts)
     done = 0
     try:

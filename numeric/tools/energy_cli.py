@@ -126,7 +126,8 @@ def compute_curves(M, N, side, Ks, kb, kd, steps, model="multispring", dps=None,
                 bar.update(max(0.0, 2.0 * (j + 1) - bar.n))
             curves.append(dict(K=float(K), kb=_plain(kb), kd=_plain(kd if kd is not None else kb),
                                cos_omega_star=cs, model=model, dps=dps, seconds=elapsed,
-                               records=recs, M=M, N=N, side=float(side)))
+                               records=recs, M=M, N=N, side=float(side),
+                               feasible_range=[float(v) for v in tess.feasible_range()]))
     finally:
         if bar is not None:
             bar.close()
@@ -244,6 +245,9 @@ def _run(args):
         imax = max(range(len(Es)), key=Es.__getitem__)
         print(f"# {_label(c)}: barrier {Es[imax]:.6e} at cos(omega) = "
               f"{float(c['records'][imax].cos_omega):+.4f}; {c['seconds']:.2f} s")
+        lo, hi = c["feasible_range"]
+        print(f"# {_label(c)}: feasible range [{lo:g}, c_r = {hi:.6g}] of cos(omega) "
+              "(rigid-panel deployment)")
     if args.csv:
         _write_csv(args.csv, curves)
     if args.json:

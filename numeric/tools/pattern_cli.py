@@ -85,6 +85,10 @@ def build_parser(cmd, prog=None):
                    help="PNG view (default: pattern for 'pattern', 3d for deploy and design)")
     p.add_argument("--states", action="store_true",
                    help="also compute the compatible states cos(omega*) (1 or 2 values)")
+    if cmd == "pattern":
+        p.add_argument("--no-range", action="store_true",
+                       help="do not compute the feasible range [-1, c_r] of cos(omega) (it costs "
+                            "about 15 pattern solves)")
     add_quiet(p)
     return p
 
@@ -121,6 +125,10 @@ def _run(cmd, args):
     if cmd == "pattern":
         write_outputs(tess, args.out, args.png, args.obj, view=args.view or "pattern",
                       title=f"{M} x {N} pattern")
+        # the feasible range [-1, c_r] of cos(omega): the tightest slit decides (a bisection
+        # on deployments, ~15x the pattern solve: skipped with --no-range)
+        if not args.no_range:
+            info["feasible_range"] = [float(v) for v in tess.feasible_range()]
     elif cmd == "deploy":
         c = args.cos_omega
         cfg = tess.deploy(c)

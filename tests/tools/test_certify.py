@@ -14,6 +14,7 @@ import copy
 import json
 import math
 import random
+from fractions import Fraction
 from pathlib import Path
 
 import flint
@@ -143,14 +144,18 @@ BELOW = {"F": [0.3, 0.5], "L": [0.1, 0.5], "th1": [1.5, 1.6], "th2": [-0.4, -0.3
 
 def test_points_with_L_below_F_are_not_positive():
     # at F = 0.5 > L = 0.3, th1 = 1.5, th2 = -0.3: t1 < 0 (its second term sin^2F (s1^2 -
-    # s2^2)^2 dominates) and N = t1 cos^2 L + t2 sin^2 L < 0 (a point ball, certified), so the
-    # positive verdict of the box cannot be established
+    # s2^2)^2 dominates) and N = t1 cos^2 L + t2 sin^2 L < 0 (a point ball, certified), although
+    # 4 s1^2 s2^2 Q > 0: the lower bound N >= 4 s1^2 s2^2 Q holds only where L >= F
     pt = {"F": (0.5, 0.5), "L": (0.3, 0.3), "th1": (1.5, 1.5), "th2": (-0.3, -0.3)}
-    assert C.evaluate_box(pt)["N_lo"] < 0
+    e = C.evaluate_box(pt)
+    assert e["N_lo"] < 0 and e["Nb_lo"] > 0
+    # with margin 0 the box's domain points have L >= F; at F = 0.3, L = 0.5 (a domain point)
+    # D = sin^2F m^2 cos^2L - cos^2F S12^2 sin^2L < 0 (float estimate: 0.087 * 1.9 * 0.77 -
+    # 0.91 * 0.94 * 0.23 < 0), so the positive verdict is rejected
     doc = {"domain": BELOW, "margin": 0.0,
            "boxes": [dict(BELOW, verdict="positive", reason="test")]}
     ok, msg = P.check(doc)
-    assert not ok and "box 0 " in msg and "N >=" in msg
+    assert not ok and "box 0 " in msg and "not > 0" in msg
     # with margin 0.2 >= L_hi - F_lo the box has no point of the domain: excluded
     doc["margin"], doc["boxes"][0]["verdict"] = 0.2, "excluded"
     assert P.check(doc)[0]
@@ -159,7 +164,7 @@ def test_points_with_L_below_F_are_not_positive():
 def test_thin_slit_exclusion_needs_the_stated_margin(cert):
     # on the slab L_hi - F_lo = 0.8 - 0.3 (binary floats: 0.5000000000000001): excluded as a
     # thin slit with margin 0.51, not with margin 0.5 (the exact rational comparison)
-    assert C.Fraction(0.8) - C.Fraction(0.3) > C.Fraction(0.5)
+    assert Fraction(0.8) - Fraction(0.3) > Fraction(0.5)
     doc, i = _with_low_L_box(cert, "excluded", 0.51)
     ok, msg = P.check(doc)
     assert ok, msg
@@ -401,3 +406,107 @@ def test_command_line(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         C.main(["convexity", "--box", "F=1:2", "--out", str(out)])
     assert exc.value.code == 2
+
+
+# ---------------------------------------------------------------- the decomposition of N
+
+def test_decomposition_of_N_is_verified_exactly():
+    assert P._sos_ok()
+    # the reduction modulo the Pythagorean relations is a normal form: a relation reduces to
+    # 0, a non-identity does not (cos^4 - (1 - sin^2)^2 = 0 on the circle; cos^3 != cos)
+    ctx = flint.fmpz_mpoly_ctx.get(("c", "s"), "lex")
+    c, s = ctx.gens()
+    assert P._reduce(c ** 4 - (1 - s ** 2) ** 2, ((0, 1),)) == 0
+    assert P._reduce(c ** 3 - c, ((0, 1),)) != 0
+
+
+def test_decomposition_of_N_at_random_points():
+    # float64 evaluation of both sides (a transcription of eq:supp-sp-tfi as printed and of the
+    # decomposition, written here), at random points including th1 - th2 near pi and the
+    # corner th1 -> 0, th2 -> -pi; and the generator's lower bound 4 s1^2 s2^2 Q <= N
+    rng = random.Random(5)
+    for i in range(300):
+        F, L = rng.uniform(0.01, 1.5), rng.uniform(0.01, 1.5)
+        a, b = rng.uniform(0.01, 3.1), rng.uniform(-3.1, -0.01)
+        if i % 3 == 0:
+            a, b = rng.uniform(0.01, 0.1), rng.uniform(-3.13, -3.05)
+        sF, cF, tF, sL, cL = math.sin(F), math.cos(F), math.tan(F), math.sin(L), math.cos(L)
+        s1, s2, S = math.sin(a), math.sin(b), math.sin(a - b)
+        k1 = math.sqrt(math.cos(a) ** 2 + s1 ** 2 / cF ** 2)
+        k2 = math.sqrt(math.cos(b) ** 2 + s2 ** 2 / cF ** 2)
+        m = k2 * s1 - k1 * s2
+        t1 = 4 * sF ** 2 * tF ** 2 * m ** 2 * s1 ** 2 * s2 ** 2 - sF ** 2 * (s1 ** 2 - s2 ** 2) ** 2
+        t2 = cF ** 2 * (2 * s1 ** 2 - S ** 2 + 2 * s2 ** 2) * S ** 2
+        N = t1 * cL ** 2 + t2 * sL ** 2
+        Q = sF ** 2 * tF ** 2 * cL ** 2 * m ** 2 + cF ** 2 * sL ** 2 * S ** 2
+        R = 4 * s1 ** 2 * s2 ** 2 * Q + (s1 ** 2 - s2 ** 2) ** 2 * (sL ** 2 - sF ** 2)
+        assert abs(N - R) <= 1e-12 * (abs(N) + 4 * s1 ** 2 * s2 ** 2 * Q + 1e-300)
+        if L > F:
+            e = C.evaluate_box({"F": (F, F), "L": (L, L), "th1": (a, a), "th2": (b, b)})
+            assert float(e["Nb_lo"].lower()) <= N * (1 + 1e-12)
+            assert float(e["Nb_lo"].lower()) > 0
+
+
+#: the corner th1 -> 0.05, th2 -> -pi + 0.05 at small F, L, where N ~ sin^2 th1 sin^2 th2
+CORNER = {"F": (0.05, 0.1), "L": (0.06, 0.2), "th1": (0.05, 0.3),
+          "th2": (-math.pi + 0.05, -math.pi + 0.3)}
+
+
+def test_degenerate_corner_is_certified():
+    doc = json.loads(json.dumps(C.certify_convexity(CORNER)))
+    assert doc["stats"]["counts"]["unresolved"] == 0
+    ok, msg = P.check(doc)
+    assert ok, msg
+    assert "th1 -> 0, pi; th2 -> 0, -pi" in doc["edges"]
+
+
+# ---------------------------------------------------------------- dask workers
+
+def test_workers_give_the_serial_certificate(cert):
+    from numeric.tools.certify_workers import certify_on_cluster
+
+    par = json.loads(json.dumps(certify_on_cluster(SMALL, workers=2, split=3)))
+    ok, msg = P.check(par)
+    assert ok, msg
+    assert par["stats"]["counts"] == cert["stats"]["counts"]
+    assert par["stats"]["evaluated"] == cert["stats"]["evaluated"]
+    key = lambda r: json.dumps(r, sort_keys=True)      # noqa: E731
+    assert sorted(map(key, par["boxes"])) == sorted(map(key, cert["boxes"]))
+    assert par["stats"]["parts"] >= 8
+
+
+def test_split_domain_keeps_the_serial_bisections():
+    from numeric.tools.certify_workers import split_domain
+
+    dom = C.check_domain(SMALL)
+    recs, parts, n = split_domain(dom, 16, C.DEFAULT_MARGIN, C.BOUNDARY_TOL, 60, 10 ** 6)
+    assert len(parts) >= 16 and n >= 1
+    # the decided boxes and the parts tile the domain (the checker's exact cover)
+    tiles = [{k: tuple(r[k]) for k in C.NAMES} for r in recs] + [b for b, _ in parts]
+    assert P._cover(dom, tiles) is None
+    with pytest.raises(ValueError):
+        split_domain(dom, 0, C.DEFAULT_MARGIN, C.BOUNDARY_TOL, 60, 10 ** 6)
+
+
+@pytest.mark.parametrize("kw", [{"workers": 0}, {"workers": 2.5}, {"split": 13},
+                                {"split": -1}, {"scheduler": 8786}])
+def test_bad_cluster_arguments(kw):
+    from numeric.tools.certify_workers import certify_on_cluster
+
+    with pytest.raises(ValueError):
+        certify_on_cluster(SMALL, **kw)
+
+
+def test_command_line_workers(tmp_path, capsys):
+    out = tmp_path / "w.json"
+    box = "F=0.3:0.35,L=0.7:0.8,th1=1.3:1.5,th2=-1.9:-1.7"
+    assert C.main(["convexity", "--box", box, "--workers", "2", "--out", str(out), "--quiet",
+                   "--check"]) == 0
+    assert "checked: verified" in capsys.readouterr().out
+    assert C.main(["convexity", "--tiny", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1",
+                   "--out", str(out)]) == 2
+    assert C.main(["convexity", "--tiny", "--split", "3", "--out", str(out)]) == 2
+    # a scheduler nobody listens on: a one-line failure, exit status 1
+    assert C.main(["convexity", "--tiny", "--scheduler", "tcp://127.0.0.1:9", "--out",
+                   str(out), "--quiet"]) == 1
+    assert "cluster" in capsys.readouterr().err
