@@ -74,7 +74,7 @@ def build_parser(prog="sqk certify"):
                "python -m proofs.certificate check FILE.",
                examples=[f"{prog} convexity --out cert.json",
                          f"{prog} convexity --tiny --out tiny.json",
-                         f"{prog} convexity --box {FULL_BOX} --out full.json"])
+                         f"{prog} convexity --box {FULL_BOX} --workers 2 --out full.json"])
     p.add_argument("what", choices=["convexity"], help="the lemma to certify")
     p.add_argument("--box", type=box_arg, default=None,
                    help=f"F=LO:HI,L=LO:HI,th1=LO:HI,th2=LO:HI (default: {DEFAULT_BOX})")
