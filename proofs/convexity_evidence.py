@@ -60,9 +60,9 @@ def numeric_ddg_evidence():
             fd = mpmath.diff(g, mpmath.mpf(x0), 2, h=mpmath.mpf("1e-12"))
             al, be, ga, de = reference_angles(*sides, K, mpmath.acos(mpmath.mpf(x0)), dps=60)
             a, b, c, d = (mpmath.sin(mpmath.mpf(s)) for s in sides)
-            S = mpmath.sin
-            kg = S(be) * S(de) * d / (S(al)**2 * S(ga)**2 * b**2 * c)
-            br = -(a * d * S(al) * mpmath.cot(ga) + b * c * S(ga) * mpmath.cot(al)
-                   + a * b * S(be) * mpmath.cot(de) + c * d * S(de) * mpmath.cot(be))
+            sn = mpmath.sin
+            kg = sn(be) * sn(de) * d / (sn(al)**2 * sn(ga)**2 * b**2 * c)
+            br = -(a * d * sn(al) * mpmath.cot(ga) + b * c * sn(ga) * mpmath.cot(al)
+                   + a * b * sn(be) * mpmath.cot(de) + c * d * sn(de) * mpmath.cot(be))
             worst = max(worst, abs(fd - kg * br) / abs(fd))
     return len(cases), worst < mpmath.mpf("1e-15")

@@ -17,9 +17,9 @@ panel turns about its remaining hinge until the spring is shortest, so
 ``Delta_S = |c_1 - c_hat_1|`` and ``E_S = (k_S/2)(c_1 - c_hat_1)^2``.
 
 Numerics (stable as K -> 0, continuous at K = 0): every spherical cosine rule is used in
-haversine form with scaled functions ``S(l) = sin(l sqrt K)/sqrt K``,
+haversine form with scaled functions ``sK(l) = sin(l sqrt K)/sqrt K``,
 ``H(l) = 2 sin^2(l sqrt K / 2)/K`` (planar limits ``l`` and ``l^2/2``), and triangle angles
-come from the half-angle formula ``tan(theta/2) = sqrt(S(s-p)S(s-q)/(S(s)S(s-o)))``.  The
+come from the half-angle formula ``tan(theta/2) = sqrt(sK(s-p) sK(s-q)/(sK(s) sK(s-o)))``.  The
 only cancellation left is the difference ``c_1 - c_hat_1`` itself (for Moebius slits it is
 ``O(K L^3)``); with ``dps`` the working precision is raised by ``log10(1/(K L^2))`` digits
 so that the result keeps ``dps`` relative digits (away from the zeros of E_S).  In float64
@@ -145,7 +145,7 @@ class _Geo:
         self.K = K
         self.r = ctx.sqrt(K) if K != 0 else ctx.zero
 
-    def S(self, l):
+    def sK(self, l):
         if self.K == 0:
             return l
         return self.ctx.sin(l * self.r) / self.r
@@ -170,7 +170,7 @@ class _Geo:
     def side(self, p, q, theta):
         """Third side of a triangle with sides p, q and included angle theta (haversine law)."""
         s = self.ctx.sin(theta / 2)
-        return self.Hinv(self.H(p - q) + self.S(p) * self.S(q) * 2 * s * s)
+        return self.Hinv(self.H(p - q) + self.sK(p) * self.sK(q) * 2 * s * s)
 
     def angle(self, p, q, o, scale):
         """Angle between sides p and q opposite side o (half-angle formula).
@@ -187,8 +187,8 @@ class _Geo:
                 if v < -tol:
                     raise ValueError("state outside the feasible domain (an opening angle would exceed pi)")
                 parts[i] = ctx.zero
-        num = self.S(parts[0]) * self.S(parts[1])
-        den = self.S(s) * self.S(parts[2])
+        num = self.sK(parts[0]) * self.sK(parts[1])
+        den = self.sK(s) * self.sK(parts[2])
         return 2 * ctx.atan2(ctx.sqrt(num), ctx.sqrt(den))
 
 
