@@ -81,17 +81,9 @@ class ArbBackend(ExactSumsBackend):
         """A number as a ball: ints and floats exactly; arb balls as given."""
         return x if isinstance(x, arb) else arb(x)
 
-    @staticmethod
-    def sqrt(x):
-        return x.sqrt()
-
-    @staticmethod
-    def sin(x):
-        return x.sin()
-
-    @staticmethod
-    def cos(x):
-        return x.cos()
+    #: the face of an mpmath context that :func:`numeric.slits.coefficients.mp_coefficients`
+    #: uses (with ``one``, ``zero``, ``sqrt``, ``sin``, ``cos`` set in ``__init__``)
+    mpf = staticmethod(arb)
 
     @staticmethod
     def atan2(y, x):

@@ -200,29 +200,6 @@ def _exact_sign(v):
     raise ValueError(f"cannot decide the sign of a - c = {v}")
 
 
-class _ArbContext:
-    """The part of an mpmath context that :func:`mp_coefficients` uses, in Arb."""
-
-    def __init__(self):
-        self.one, self.zero = arb(1), arb(0)
-
-    @staticmethod
-    def mpf(x):
-        return arb(x)
-
-    @staticmethod
-    def sqrt(x):
-        return x.sqrt()
-
-    @staticmethod
-    def sin(x):
-        return x.sin()
-
-    @staticmethod
-    def cos(x):
-        return x.cos()
-
-
 def _ev(ctx, v):
     return arb_exact(v)
 
@@ -235,7 +212,7 @@ def slit_arb_coefficients(slit, bk):
     if cf is None:
         mobius = slit.is_mobius and not slit._force_general
         m_ge_p = None if mobius else _exact_sign(slit._a_minus_c) <= 0
-        raw = mp_coefficients(_ArbContext(), slit.lengths, slit.K, slit.planar, mobius,
+        raw = mp_coefficients(bk, slit.lengths, slit.K, slit.planar, mobius,
                               slit._a_minus_c, slit._a_minus_d, ev=_ev, m_ge_p=m_ge_p)
         cf = for_backend(bk, raw)
         if mobius:
