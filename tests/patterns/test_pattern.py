@@ -1,6 +1,7 @@
 """Undeployed M x N patterns (numeric.patterns.pattern): boundary, cut ratios, great circles,
 precision, bad input, data contract and exports.  Geometry is checked with 3D vectors (arc lengths
 ``atan2(|p x q|, p.q)``, triple products), independently of the solver's gnomonic chart."""
+import functools
 import json
 import math
 
@@ -92,6 +93,20 @@ def test_cut_ratios_and_great_circles_in_3d(M, N, K):
     assert f_tilde < 1e-12 and f_hat < 1e-14
 
 
+def _unit_vector(t, i):
+    """Vertex i of a pattern solved with dps, as a 3D unit vector (from its gnomonic chart)."""
+    u, v = t.Gmp[i]
+    n = mpmath.sqrt(1 + u * u + v * v)
+    return mpmath.matrix([1 / n, u / n, v / n])
+
+
+def _arc(p, q):
+    """Arc length between unit vectors: atan2(|p x q|, p.q), at the working precision."""
+    c = mpmath.matrix([p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2],
+                       p[0] * q[1] - p[1] * q[0]])
+    return mpmath.atan2(mpmath.norm(c), (p.T * q)[0])
+
+
 def test_dps50_residual_and_ratios():
     with mpmath.workdps(60):
         kb, kd = mpmath.mpf(2) / 5, mpmath.mpf(7) / 20
@@ -101,15 +116,8 @@ def test_dps50_residual_and_ratios():
         L = t.layout
         k = L.node_index[(2, 2)]
 
-        def vec(i):
-            u, v = t.Gmp[i]
-            n = mpmath.sqrt(1 + u * u + v * v)
-            return mpmath.matrix([1 / n, u / n, v / n])
-
-        def ang(p, q):
-            c = mpmath.matrix([p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2],
-                               p[0] * q[1] - p[1] * q[0]])
-            return mpmath.atan2(mpmath.norm(c), (p.T * q)[0])
+        vec = functools.partial(_unit_vector, t)
+        ang = _arc
 
         F2, F1, X1, X2 = (vec(i) for i in (L.f2[k], L.f1[k], L.x1[k], L.x2[k]))
         assert abs(ang(X1, F1) / ang(F2, F1) - kb) < mpmath.mpf("1e-45")
@@ -127,15 +135,8 @@ def test_dps400_below_the_float_range():
         L = t.layout
         k = L.node_index[(1, 1)]
 
-        def vec(i):
-            u, v = t.Gmp[i]
-            n = mpmath.sqrt(1 + u * u + v * v)
-            return mpmath.matrix([1 / n, u / n, v / n])
-
-        def ang(p, q):
-            c = mpmath.matrix([p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2],
-                               p[0] * q[1] - p[1] * q[0]])
-            return mpmath.atan2(mpmath.norm(c), (p.T * q)[0])
+        vec = functools.partial(_unit_vector, t)
+        ang = _arc
 
         F2, F1, X1, X2 = (vec(i) for i in (L.f2[k], L.f1[k], L.x1[k], L.x2[k]))
         assert abs(ang(X1, F1) / ang(F2, F1) - mpmath.mpf(2) / 5) < mpmath.mpf("1e-395")
