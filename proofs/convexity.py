@@ -13,6 +13,7 @@ import sympy as sp
 from proofs.convexity_evidence import numeric_ddg_evidence as _numeric_ddg_evidence
 from proofs.convexity_evidence import t1_eq_t2_example as _t1_eq_t2_example
 from proofs.convexity_evidence import t2_zero_example as _t2_zero_example
+from proofs.convexity_forms import bracket_forms_agree as _bracket_forms_agree
 from proofs.core import Lemma, checked, erratum, failed, proved
 
 LEMMA = Lemma(
@@ -239,29 +240,6 @@ def _id2():
     return (proved if ok else failed)("polynomial reduction", *lines)
 
 
-def _bracket_forms_agree():
-    """The proof run's own check that the two forms of the bracket are the one of slit.ddg:
-    ddg_bracket (S, C of eq:sss / eq:ssc) equals the printed bracket of eq:supp-sp-ddg in the
-    angles, and ddg_bracket_cleared (used by the reductions here) equals ddg_bracket."""
-    from sqk_symbolic.void import PRINTED, ddg_bracket, ddg_bracket_cleared
-
-    A, B, C, D, al, be, ga, de = sp.symbols("A B C D alpha beta gamma delta", positive=True)
-    S = {"a": sp.sin(A) * sp.sin(D), "b": sp.sin(A) * sp.sin(B), "g": sp.sin(B) * sp.sin(C),
-         "d": sp.sin(C) * sp.sin(D)}
-    ang = {"a": al, "b": be, "g": ga, "d": de}
-    args = [S[k] * sp.sin(ang[k]) for k in "abgd"] + [S[k] * sp.cos(ang[k]) for k in "abgd"]
-    printed = PRINTED["eq:supp-sp-ddg-bracket"].subs(
-        {sp.Symbol(n, positive=True): v for n, v in zip("A B C D alpha beta gamma delta".split(),
-                                                        (A, B, C, D, al, be, ga, de))})
-    d1 = sp.simplify((ddg_bracket(*args) - printed).rewrite(sp.cos))
-    Ps = sp.symbols("Pa Pb Pg Pd Qa Qb Qg Qd")
-    sigma, den = ddg_bracket_cleared(*Ps)
-    d2 = sp.cancel(-sigma / den - ddg_bracket(*Ps))
-    return d1 == 0 and d2 == 0, [
-        f"ddg_bracket(sss, ssc) - printed bracket of eq:supp-sp-ddg (slit.ddg) = {d1}",
-        f"-Sigma/(Pa Pb Pg Pd) - ddg_bracket(P, Q) = {d2}  (ddg_bracket_cleared, used below)"]
-
-
 @_step("convexity.ddgp", equation="eq:supp-sp-ddgp",
        claim="The bracket of eq:supp-sp-ddg equals (sin^2F - sin^2L)/(sin th1 sin th2) * (t1 cos^2L + t2 sin^2L)/"
              "(t3 cos^2L + t4 sin^2L) with t^f_i exactly as printed in eq:supp-sp-tfi.")
@@ -320,11 +298,32 @@ def _denominator():
         "sin A sin D sin(alpha) = P_alpha, sin B sin C sin(gamma) = P_gamma (eq:sss), so the claim reads",
         "D (sl^2 - sf^2) = cf^2 P_alpha P_gamma:",
         red_line("D (sl^2 - sf^2) - cf^2 P_alpha P_gamma", red),
-        "Sign: sl^2 - sf^2 > 0, cf^2 > 0, and P_alpha, P_gamma > 0 exactly when alpha, gamma in (0, pi),",
-        "i.e. for the convex void (convexity.domain).  Hence D > 0.  (Without convexity D may be < 0:",
-        "the hypothesis 'convex void' of SM Fig. S2 is used here and only here.)",
+        "Sign of the right-hand side, with sl^2 - sf^2 = sin(L - F) sin(L + F) (identity below) and",
+        "alpha, gamma in (0, pi) exactly for the convex void (convexity.domain; without convexity D",
+        "may be < 0: the hypothesis 'convex void' of SM Fig. S2 is used here and only here):",
     ]
-    return (proved if ok else failed)("polynomial reduction + exact sign argument", *lines)
+    sign_ok, sign_lines = _denominator_sign()
+    lines += sign_lines
+    return (proved if ok and sign_ok else failed)(
+        "polynomial reduction + computed sign argument", *lines)
+
+
+#: the right-hand side of convexity.denominator and its factored form
+_A, _B, _C, _D, _AL, _GA = sp.symbols("A B C D alpha gamma", real=True)
+DENOMINATOR = (sp.sin(_A) * sp.sin(_B) * sp.sin(_C) * sp.sin(_D) * sp.cos(_F) ** 2
+               * sp.sin(_AL) * sp.sin(_GA) / (sp.sin(_L) ** 2 - sp.sin(_F) ** 2))
+DENOMINATOR_FACTORED = (sp.sin(_A) * sp.sin(_B) * sp.sin(_C) * sp.sin(_D) * sp.cos(_F) ** 2
+                        * sp.sin(_AL) * sp.sin(_GA) / (sp.sin(_L - _F) * sp.sin(_L + _F)))
+
+
+def _denominator_sign():
+    from sqk_symbolic.signs import Hypotheses, rewrite, sign
+
+    ok, lines = rewrite(DENOMINATOR, DENOMINATOR_FACTORED)
+    hyp = HYPOTHESES + [h for v in (_A, _B, _C, _D, _AL, _GA) for h in (0 < v, v < sp.pi)]
+    sg, trace = sign(DENOMINATOR_FACTORED, Hypotheses(hyp))
+    lines += ["hypotheses: the lemma's, and A, B, C, D, alpha, gamma in (0, pi)", *trace]
+    return ok and sg == "positive", lines
 
 
 @_step("convexity.t2", equation="eq:supp-sp-tfi",

@@ -76,9 +76,10 @@ class Hypotheses:
         self.text = [sp.sstr(i) for i in inequalities]
 
     def range_of(self, expr):
-        """Open interval ``(lo, hi)`` of a linear ``expr`` over the hypotheses' polytope, using
-        only the inequalities in the symbols of ``expr`` (a relaxation, so the range is sound);
-        None when ``expr`` is not linear or the relaxed polytope is unbounded."""
+        """Open interval ``(lo, hi)`` of a linear ``expr`` over the hypotheses' polytope: the
+        inequalities connected to the symbols of ``expr`` (through shared symbols) are taken
+        with all their symbols, and ``expr`` is evaluated at the vertices; None when ``expr`` is
+        not linear or that polytope is unbounded."""
         syms = sorted(expr.free_symbols, key=str)
         if not syms:
             return (expr, expr)
@@ -88,7 +89,15 @@ class Hypotheses:
             return None
         if poly.total_degree() > 1:
             return None
-        rows = [r for r in self.rows if r.free_symbols and r.free_symbols <= set(syms)]
+        # the hypotheses connected to the symbols of expr (F < L ties F to L's bound)
+        comp = set(syms)
+        while True:
+            grown = comp.union(*(r.free_symbols for r in self.rows if r.free_symbols & comp))
+            if grown == comp:
+                break
+            comp = grown
+        rows = [r for r in self.rows if r.free_symbols and r.free_symbols <= comp]
+        syms = sorted(comp, key=str)
         values = []
         for combo in combinations(rows, len(syms)):
             sol = sp.solve([sp.Eq(r, 0) for r in combo], syms, dict=True)

@@ -114,3 +114,24 @@ def test_a_conclusion_fails_when_a_step_under_it_fails(lemma, failing, conclusio
         recs = {r.id: r for r in run(["convexity"], as_json=True, out=io.StringIO())}
     assert recs[conclusion].status == "failed"
     assert recs[conclusion].own_status == "proved"   # its own check passed: the graph failed it
+
+
+def test_sign_calculus_uses_connected_hypotheses_and_fails_on_a_flipped_sign():
+    # cos F > 0 needs F < L < pi/2: the range of F comes from the inequalities tied to it
+    import sympy as sp
+
+    from proofs import convexity as C
+    from sqk_symbolic.signs import Hypotheses, sign
+
+    hyp = Hypotheses(C.HYPOTHESES)
+    assert hyp.range_of(C._F) == (0, sp.pi / 2)
+    assert sign(sp.cos(C._F), hyp)[0] == "positive"
+    ok, _ = C._denominator_sign()
+    assert ok
+    # negative control: with alpha allowed in (-pi, pi) (no convex void) the sign is undecided
+    loose = Hypotheses(C.HYPOTHESES + [h for v in (C._A, C._B, C._C, C._D, C._GA)
+                                       for h in (0 < v, v < sp.pi)] + [-sp.pi < C._AL, C._AL < sp.pi])
+    assert sign(C.DENOMINATOR_FACTORED, loose)[0] is None
+    assert sign(-C.DENOMINATOR_FACTORED, Hypotheses(
+        C.HYPOTHESES + [h for v in (C._A, C._B, C._C, C._D, C._AL, C._GA)
+                        for h in (0 < v, v < sp.pi)]))[0] == "negative"
