@@ -58,7 +58,8 @@ def _command_lines():
 
 COMMANDS = _command_lines()
 #: commands that take more than a few seconds run only with -m slow
-SLOW = ("sqk check", "python -m proofs", "sqk prove", "sqk bench", "sqk sweep", "sqk certify")
+SLOW = ("sqk check", "python -m proofs", "sqk prove", "sqk bench", "sqk sweep", "sqk certify",
+        "sqk shape --M 6")
 #: regenerates the README's own figures in the checkout: tested with an output folder in
 #: tests/tools/test_figures.py instead
 EXCLUDED = ("python -m numeric.figures.make_figures",

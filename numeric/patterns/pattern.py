@@ -9,13 +9,15 @@ and the data contract are documented there) plus everything computed from it:
 ``tess.loop()``, ``slits``  the 3 x 3 loop around P[2,2] (:class:`numeric.slits.loop.Loop`)
 ``compatible_states()``     every compatible cos(omega*) (Theorem 1, eq:supp-sp-comp)
 ``tess.design(c)``          pattern compatible at cos(omega*) (eq:supp-sp-opt-loop)
+``design_shape(w, lam)``    rim at omega* on the circle x = lam (eq:sp-opt-shape)
 ``energy_path(...)``        energies along the deployment path (:mod:`.energy`)
 ``to_json``, ``to_obj``,    exports (:mod:`numeric.exports.export`)
 ``plot``
 ==========================  ==============================================================
 
 Imports within the layer form a DAG: geodesic, layout, errors, inputs, progress < solver,
-checks < square < propagation < placement < states < kinematics < design < pattern.  Only
+checks < square < propagation < placement < states < kinematics < design < shape_system <
+shape_solve < shape_audit < shape < pattern.  Only
 this module imports the facade's collaborators; none of them imports it.
 """
 from __future__ import annotations
@@ -83,6 +85,14 @@ class Tessellation(SquarePattern):
         """Pattern near the given cut ratios compatible at cos(omega*) (eq:supp-sp-opt-loop);
         options of :func:`numeric.patterns.design.design` (e.g. ``progress=True``)."""
         return _design.design(self, cos_omega_star, **kw)
+
+    def design_shape(self, omega_star, circle=-0.2, **kw):
+        """Pattern whose deployed rim at ``omega_star`` (radians) lies on the circle
+        ``x = circle`` (eq:sp-opt-shape); options of
+        :func:`numeric.patterns.shape.design_shape`."""
+        from numeric.patterns.shape import design_shape
+
+        return design_shape(self, omega_star, circle=circle, **kw)
 
     def energy_path(self, cos_omegas, model="multispring", dps=None, **kw):
         """Energy along the deployment path (SM Sec. VI): see

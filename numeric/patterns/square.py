@@ -93,7 +93,7 @@ class SquarePattern:
     """
 
     def __init__(self, M, N, side, K, kb, kd, tB, tU, tL, tR, dps=None, guess=None,
-                 raw=None, progress=False):
+                 raw=None, progress=False, vertices=None):
         M, N = size_arg(M, "M", PatternError), size_arg(N, "N", PatternError)
         if M * N > MAX_PANELS:
             raise PatternError(f"pattern too large: {M} x {N} (at most {MAX_PANELS} panels)")
@@ -115,6 +115,10 @@ class SquarePattern:
                                                                                  PatternError)
         self.side = sf if isinstance(side, str) and self.dps is None else \
             exact_value(side, "side", PatternError)
+        if vertices is not None:
+            if dps is not None:
+                raise PatternError("a pattern given by its vertices is float64 (dps=None)")
+            kb, kd = self._ratios_of(M, N, Kf, vertices)
         self.kb = ratio_grid(kb, M, N, "kb", InfeasiblePatternError)
         self.kd = self.kb.copy() if kd is None else ratio_grid(kd, M, N, "kd",
                                                                InfeasiblePatternError)
@@ -131,11 +135,15 @@ class SquarePattern:
             bar.postfix("layout")
             self.layout = Layout(M, N)
             self.G = solver.boundary_coordinates(self)
-            if guess is not None:
+            if vertices is not None:
+                self.G, self.residual = self._take_vertices(vertices)
+                guess = None
+            elif guess is not None:
                 guess = np.asarray(guess, dtype=float)
                 if guess.shape != self.G.shape:
                     guess = None
-            self.G, self.residual = solver.solve(self, self.G, guess, bar=bar)
+            if vertices is None:
+                self.G, self.residual = solver.solve(self, self.G, guess, bar=bar)
             self._lu_G = self.G
             if self.dps is not None:
                 self.Gmp, self.residual, self.G, self.Kmp = solver.polish(self, self.dps, bar)
@@ -167,6 +175,66 @@ class SquarePattern:
             ts.update(boundary)
         return cls(M, N, side, K, kb, kd, ts["B"], ts["U"], ts["L"], ts["R"], dps=dps,
                    progress=progress)
+
+    @classmethod
+    def from_vertices(cls, M, N, side, K, vertices, boundary, tol=1e-11):
+        """The pattern with the given vertex positions (float64): ``vertices`` are the
+        physical gnomonic coordinates ``(nv, 2)`` of every vertex (the order of
+        ``tess.G``), ``boundary`` the fractions ``{"B", "U", "L", "R"}`` of eq:supp-sp-BV.
+
+        The vertices are held as given; the cut ratios are measured on them
+        (eq:supp-sp-EqSys-1) and every division vertex must lie on the great circle of its
+        slit, between the ends (eq:supp-sp-EqSys-2): the largest deviation from the point
+        at its measured fraction (``tess.residual``, a length) must be at most ``tol``
+        times the side, else :class:`InfeasiblePatternError`; boundary vertices must be the
+        points of ``boundary`` on the square's sides (same tolerance), else
+        :class:`PatternError`.  ``tess.great_circle_residual()`` reports eq:supp-sp-EqSys-2
+        itself.  ``tess.with_ratios`` and ``Tessellation.square(..., boundary=...)`` with the
+        measured ratios give the same vertices to rounding.
+        """
+        if not isinstance(boundary, dict) or set(boundary) != {"B", "U", "L", "R"}:
+            raise PatternError("boundary must be a dict with the keys 'B', 'U', 'L', 'R'")
+        tol = real_arg(tol, "tol", "[0, 1e-3]", PatternError)
+        if not 0 <= tol <= 1e-3:
+            raise PatternError(f"tol must lie in [0, 1e-3], got {tol!r}")
+        obj = cls.__new__(cls)
+        obj._vertex_tol = tol
+        obj.__init__(M, N, side, K, None, None, boundary["B"], boundary["U"], boundary["L"],
+                     boundary["R"], vertices=vertices)
+        return obj
+
+    @staticmethod
+    def _ratios_of(M, N, K, vertices):
+        """Cut ratios measured on given vertices (before the pattern exists)."""
+        G = np.asarray(vertices, dtype=float) if not isinstance(vertices, str) else None
+        L = Layout(M, N)
+        if G is None or G.shape != (L.nv, 2) or not np.all(np.isfinite(G)):
+            raise PatternError(f"vertices must be a finite ({L.nv}, 2) array of gnomonic "
+                               f"coordinates for an {M} x {N} pattern")
+
+        class _Probe:
+            pass
+
+        probe = _Probe()
+        probe.layout, probe.G, probe.K, probe.M, probe.N = L, G, K, M, N
+        kb, kd = checks.measured_ratios(probe)
+        return kb, kd
+
+    def _take_vertices(self, vertices):
+        G = np.asarray(vertices, dtype=float).copy()
+        tol = getattr(self, "_vertex_tol", 1e-11) * float(self.side)
+        B = [v for v, _, _ in self.layout.boundary]
+        off = float(np.max(np.abs(G[B] - self.G[B])))
+        if not off <= tol:
+            raise PatternError(f"boundary vertices are {off:.3e} away from the points of "
+                               f"'boundary' on the square's sides (tolerance {tol:.1e})")
+        G[B] = self.G[B]
+        r = float(np.max(np.abs(solver.residual(self, G))))
+        if not r <= tol:
+            raise InfeasiblePatternError(
+                f"the vertices are not on their slits' great circles (eq:supp-sp-EqSys-2): "
+                f"largest deviation {r:.3e} > {tol:.1e}")
+        return G, r
 
     def with_ratios(self, kb, kd, dps=None, progress=False):
         """The pattern with the same boundary and new cut ratios (same class)."""

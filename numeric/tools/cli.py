@@ -24,6 +24,8 @@ COMMANDS = {
     "pattern": ("numeric.tools.pattern_cli", "build an undeployed M x N pattern and export it"),
     "deploy": ("numeric.tools.pattern_cli", "deploy a pattern to a given cos(omega) and export it"),
     "design": ("numeric.tools.pattern_cli", "design a pattern compatible at a chosen cos(omega*)"),
+    "shape": ("numeric.tools.shape_cli",
+              "design a pattern whose deployed rim lies on a circle (inverse shape design)"),
     "energy": ("numeric.tools.energy_cli", "energy along the deployment path (single/multispring)"),
     "view": ("numeric.tools.viewer",
              "write an interactive HTML viewer of the deployment (3D shell, energy, loop)"),

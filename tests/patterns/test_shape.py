@@ -1,0 +1,203 @@
+"""Inverse shape design (SM Sec. VII, eq:sp-opt-shape): the constraint system, patterns held
+by their vertices, the independent audit, design_shape and ``sqk shape``.
+
+References: the Jacobian against central finite differences; the system's zero against the
+package's kinematic deployment (a different construction: slit angles propagated and panels
+placed by rotations); vertex-held patterns against the cut-ratio solve; the audit against
+hand-made mutants of a shell."""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from numeric.patterns.errors import DesignError, InfeasiblePatternError, PatternError
+from numeric.patterns.pattern import Tessellation
+from numeric.patterns.placement import deploy
+from numeric.patterns.shape import circle_distance, design_shape
+from numeric.patterns.shape_audit import audit, penetration, square_rim
+from numeric.patterns.shape_system import ShapeSystem
+
+C_STAR = 0.0                       # omega* = pi/2 (SM Fig. S8)
+
+
+@pytest.fixture(scope="module")
+def start():
+    """A 4 x 4 pattern (s = 0.3 pi) compatible at cos(omega*) = 0 (eq:supp-sp-opt-loop)."""
+    t = Tessellation.square(4, 4, 0.3 * math.pi, 1, kb=0.5)
+    return t.design(C_STAR).tess
+
+
+def _z(system, tess, c):
+    Y = np.zeros((system.npts, 3))
+    Y[system.slot_point] = deploy(tess, c).corners.reshape(-1, 3) * system.rk
+    return np.concatenate([system.pattern_vector(tess.G, tess.t_boundary), Y.reshape(-1)])
+
+
+def test_kinematic_shell_is_a_zero_of_the_system(start):
+    S = ShapeSystem(start, C_STAR)
+    z = _z(S, start, C_STAR)
+    r = S.residual(z, None)
+    assert np.max(np.abs(r)) < 1e-12
+    blocks = S.blocks()
+    assert set(blocks) == {"great circle", "sphere", "rigid panels", "omega*", "circle"}
+    # at another state the omega row is what fails (mutant of the hypothesis)
+    S2 = ShapeSystem(start, 0.1)
+    assert abs(S2.residual(z, None)[blocks["omega*"]][0]) > 1e-3
+
+
+def test_jacobian_matches_central_differences(start):
+    S = ShapeSystem(start, C_STAR)
+    z = _z(S, start, C_STAR)
+    rng = np.random.default_rng(7)
+    c, J = S.jacobian(z, 0.6)
+    for _ in range(4):
+        dz = rng.normal(size=S.n) * 1e-6
+        fd = (S.residual(z + dz, 0.6) - S.residual(z - dz, 0.6)) / 2
+        assert np.max(np.abs(fd - J @ dz)) < 1e-11 * max(1.0, np.max(np.abs(J @ dz))) + 1e-15
+    assert J.shape == (len(c), S.n)
+    assert np.linalg.matrix_rank(J.toarray()) == len(c)
+
+
+def test_rim_points_are_the_boundary_corners(start):
+    S = ShapeSystem(start, C_STAR)
+    # 4 x 4: 16 boundary nodes; free-cut ends count twice (both corners)
+    bnodes = len(start.layout.boundary)
+    assert bnodes == 16
+    hinge_corners = {v for v in S.point_vertex[S.rim]}
+    assert len(hinge_corners) == bnodes
+    assert len(S.rim) > bnodes
+    # the audit finds the same corners from the undeployed geometry alone
+    slots = square_rim(start.corners())
+    assert {S.slot_point[4 * p + c] for p, c in slots} == set(S.rim.tolist())
+
+
+def test_from_vertices_round_trip():
+    t = Tessellation.square(4, 4, 1.0, 1, kb=0.42, kd=0.57)
+    u = Tessellation.from_vertices(4, 4, 1.0, 1, t.G, t.t_boundary)
+    kb, kd = u.cut_ratios()
+    assert np.max(np.abs(kb - 0.42)) < 1e-13 and np.max(np.abs(kd - 0.57)) < 1e-13
+    assert u.great_circle_residual() < 1e-14
+    again = Tessellation.square(4, 4, 1.0, 1, kb=kb, kd=kd)       # independent solve
+    assert np.max(np.abs(again.G - u.G)) < 1e-13
+    bad = t.G.copy()
+    bad[t.layout.free[3]] += 1e-5
+    with pytest.raises(InfeasiblePatternError, match="great circles"):
+        Tessellation.from_vertices(4, 4, 1.0, 1, bad, t.t_boundary)
+    moved = dict(t.t_boundary, B=[0, 0.2, 0.5, 0.75, 1])
+    with pytest.raises(PatternError, match="boundary"):
+        Tessellation.from_vertices(4, 4, 1.0, 1, t.G, moved)
+    with pytest.raises(PatternError, match="vertices must be"):
+        Tessellation.from_vertices(4, 4, 1.0, 1, t.G[:-1], t.t_boundary)
+    with pytest.raises(PatternError, match="vertices must be"):
+        Tessellation.from_vertices(4, 4, 1.0, 1, "1,2", t.t_boundary)
+
+
+def test_audit_passes_and_catches_mutants(start):
+    cfg = deploy(start, C_STAR)
+    rest, Y, H = start.corners(), cfg.corners, start.hinges()
+    rim = np.array([Y[p][c] for p, c in square_rim(rest)])
+    lam = float(rim[:, 0].mean())
+    rep = audit(rest, Y, H, 1.0, lam, circle_tol=1.0)
+    assert rep["congruence_ok"] and rep["hinge_ok"] and rep["sphere_ok"] and rep["overlap_ok"]
+    assert rep["passed"]
+    assert not audit(rest, Y, H, 1.0, lam)["circle_ok"]       # the rim is no circle yet
+    m = Y.copy()
+    m[5, 2] = m[5, 2] + 1e-6 * np.array([0.3, -0.2, 0.1])
+    assert not audit(rest, m, H, 1.0, lam, circle_tol=1.0)["congruence_ok"]
+    m = Y.copy()
+    m[3] = m[2]                                                  # two panels on each other
+    assert not audit(rest, m, H, 1.0, lam, circle_tol=1.0)["overlap_ok"]
+    m = Y * (1 + 1e-8)
+    assert not audit(rest, m, H, 1.0, lam, circle_tol=1.0)["sphere_ok"]
+
+
+def test_penetration_of_two_quads():
+    def quad(u0, v0, h):
+        g = [(u0, v0), (u0 + h, v0), (u0 + h, v0 + h), (u0, v0 + h)]
+        P = np.array([[1.0, u, v] for u, v in g])
+        return P / np.linalg.norm(P, axis=1)[:, None]
+
+    assert penetration(quad(0, 0, 0.1), quad(0.2, 0, 0.1)) == 0.0
+    assert penetration(quad(0, 0, 0.1), quad(0.1, 0, 0.1)) < 1e-15      # touching
+    assert penetration(quad(0, 0, 0.1), quad(0.05, 0, 0.1)) > 0.03
+
+
+def test_circle_distance_reference():
+    lam = 0.3
+    rho = math.sqrt(1 - lam ** 2)
+    on = np.array([[lam, rho * math.cos(a), rho * math.sin(a)] for a in (0.1, 2.0, 4.0)])
+    assert circle_distance(on, lam) < 1e-15
+    # a point on the sphere at polar angle a from +x: distance to the circle is a chord
+    a0, a = math.acos(lam), math.acos(lam) + 0.01
+    p = np.array([[math.cos(a), math.sin(a), 0.0]])
+    assert abs(circle_distance(p, lam) - 2 * math.sin(0.005)) < 1e-15
+
+
+def test_design_shape_keeps_constraints_and_moves_towards_the_circle(start):
+    one = design_shape(start, math.pi / 2, circle=0.65, maxiter=1, raise_on_failure=False)
+    res = design_shape(start, math.pi / 2, circle=0.65, maxiter=12, raise_on_failure=False)
+    assert res.max_circle_distance < one.max_circle_distance
+    assert res.constraint_residual < 1e-10 and res.hinge_gap < 1e-10
+    a = res.audit
+    assert a["congruence"] < 1e-10 and a["hinge_ok"] and a["sphere_ok"] and a["overlap_ok"]
+    assert abs(a["circle"] - res.max_circle_distance) < 1e-12
+    kb, kd = res.tess.cut_ratios()
+    assert kb.min() >= 0.05 - 1e-9 and kd.max() <= 0.95 + 1e-9
+    for v in res.tess.t_boundary.values():
+        assert np.all(np.diff(np.array(v, dtype=float)) >= 0.3 / 4 - 1e-12)
+    with pytest.raises(DesignError, match="did not reach the circle") as info:
+        design_shape(start, math.pi / 2, circle=0.65, maxiter=2)
+    assert info.value.result.max_circle_distance > 1e-8
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"omega_star": 0.0}, "omega_star"), ({"omega_star": 4.0}, "omega_star"),
+    ({"omega_star": "pi"}, "omega_star"), ({"circle": 1.0}, "circle"),
+    ({"circle": float("nan")}, "circle"), ({"min_spacing": 0}, "min_spacing"),
+    ({"maxiter": 0}, "maxiter"), ({"tol": -1}, "tol")])
+def test_design_shape_bad_arguments(start, kw, match):
+    args = {"omega_star": math.pi / 2, "circle": 0.5}
+    args.update(kw)
+    with pytest.raises(DesignError, match=match):
+        design_shape(start, args.pop("omega_star"), **args)
+
+
+def test_design_shape_needs_a_sphere_and_a_loop():
+    with pytest.raises(DesignError, match="K > 0"):
+        design_shape(Tessellation.square(3, 3, 1.0, 0), 1.0, circle=0.1)
+    with pytest.raises(DesignError, match="M, N >= 3"):
+        design_shape(Tessellation.square(2, 3, 1.0, 1), 1.0, circle=0.1)
+    with pytest.raises(DesignError, match="tess"):
+        design_shape("a pattern", 1.0, circle=0.1)
+
+
+def _sqk(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "numeric.tools.cli", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=600)
+
+
+def test_cli_shape_best_and_failure(tmp_path):
+    base = ["shape", "--M", "4", "--N", "4", "--side", "0.3*pi", "--omega-star", "0.5*pi",
+            "--circle", "0.65", "--maxiter", "3", "--quiet"]
+    r = _sqk(*base, cwd=tmp_path)
+    assert r.returncode == 1 and "did not reach the circle" in r.stderr
+    assert "Traceback" not in r.stderr
+    r = _sqk(*base, "--best", "--out", "d.json", "--obj", "d.obj", "--png", "d.png", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    info = json.loads(r.stdout)
+    assert info["command"] == "shape" and info["constraint_residual"] < 1e-10
+    doc = json.loads((tmp_path / "d.json").read_text())
+    for key in ("panels", "deployed", "max_circle_distance", "constraint_residual", "lam",
+                "iterations", "seconds", "audit", "boundary", "kb", "kd"):
+        assert key in doc
+    assert len(doc["deployed"]["corners"]) == 16
+    assert (tmp_path / "d.obj").read_text().count("\nf ") >= 15
+    assert (tmp_path / "d.png").stat().st_size > 10000
+    r = _sqk("shape", "--side", "0.3*pi", "--omega-star", "4", "--circle", "0.1",
+             cwd=tmp_path)
+    assert r.returncode == 2 and "omega-star" in r.stderr
