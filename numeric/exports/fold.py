@@ -57,6 +57,7 @@ import os
 
 import numpy as np
 
+from numeric.exports.topology import merged_labels
 from numeric.input.numbers import real_input_float
 
 __all__ = ["to_fold", "write_fold", "from_fold", "validate_fold", "check_fold_path", "FOLD_SPEC",
@@ -143,27 +144,15 @@ def _hinge_pairs(tess, n_panels):
 
 def _topology(n_panels, pairs, states, tol_abs):
     """Vertex id of every corner (P, 4) and the open hinges (hinge, gaps per state)."""
-    parent = list(range(4 * n_panels))
-
-    def root(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    open_hinges = []
+    closed, open_hinges = [], []
     for (a, ca), (b, cb) in pairs:
         gaps = [float(np.linalg.norm(s[a, ca] - s[b, cb])) for s in states]
         if max(gaps) <= tol_abs:
-            ra, rb = root(4 * a + ca), root(4 * b + cb)
-            if ra != rb:
-                parent[max(ra, rb)] = min(ra, rb)
+            closed.append((4 * a + ca, 4 * b + cb))
         else:
             open_hinges.append([[a, ca], [b, cb], gaps])
-    vid, ids = {}, np.empty(4 * n_panels, dtype=int)
-    for i in range(4 * n_panels):
-        ids[i] = vid.setdefault(root(i), len(vid))
-    return ids.reshape(n_panels, 4), len(vid), open_hinges
+    ids, nv = merged_labels(4 * n_panels, closed)
+    return ids.reshape(n_panels, 4), nv, open_hinges
 
 
 def _coords(state, ids, nv):

@@ -38,6 +38,14 @@ FIGURES = {
     "combined": "combined_3x3.png",
 }
 
+#: the shape designs (SM Sec. VII), made only when named with --only (minutes each):
+#: name -> (file, M, side / pi, omega* / pi, circle, title)
+SHAPES = {
+    "shape_s8": ("shape_s8.png", 6, 0.3, 0.5, 0.65, "Fig. S8 target"),
+    "shape_dome": ("shape_dome.png", 6, 0.465, 0.6, -0.2, "Fig. 4 dome target"),
+    "shape_s9": ("shape_s9.png", 6, 0.45, 0.7, 0.0, "Fig. S9 hemisphere target"),
+}
+
 
 def loop_figure(path=HERE / FIGURES["loop"]):
     """Loop functions g(x) of the 3x3 pattern and of its design at cos(omega*) = 0 with
@@ -84,9 +92,33 @@ def combined_3x3(path=HERE / FIGURES["combined"]):
                                  "cos ω* = 0")
 
 
+def shape_design_figure(name, path):
+    """The shape design ``name`` of :data:`SHAPES`: pattern, shell with the target circle and
+    energy path, as a PNG at ``path``."""
+    import math
+
+    from numeric.exports.shape_plot import shape_figure
+    from numeric.patterns.pattern import Tessellation
+    from numeric.patterns.shape_checks import bistability
+
+    _, M, s, w, lam, what = SHAPES[name]
+    tess = Tessellation.square(M, M, s * math.pi, 1, kb=0.5)
+    res = tess.design_shape(w * math.pi, circle=lam, raise_on_failure=False)
+    b = bistability(res.tess, math.cos(w * math.pi))
+    shape_figure(res.tess.corners(), res.configuration.corners, lam, path,
+                 title=f"{what}: {M} x {M}, s = {s:g} pi, omega* = {w:g} pi, x = {lam:g}; best "
+                       f"rim distance {res.max_circle_distance:.3f} (circle not reached), "
+                       f"hinge gap {res.hinge_gap:.1e}",
+                 energy=(b["cos_omegas"], b["energies"], math.cos(w * math.pi)))
+    return path
+
+
 def _make(name, out):
     from numeric.tools import energy_cli, pattern_cli
 
+    if name in SHAPES:
+        shape_design_figure(name, str(out / SHAPES[name][0]))
+        return 0
     path = str(out / FIGURES[name])
     if name == "loop":
         loop_figure(path)
@@ -112,8 +144,9 @@ def main(argv=None):
     p.add_argument("--out", default=str(HERE), metavar="DIR",
                    help="folder to write the PNGs into (created if its parent exists; "
                         "default: the folder of this module)")
-    p.add_argument("--only", nargs="+", choices=list(FIGURES), metavar="NAME",
-                   help=f"make only these figures ({', '.join(FIGURES)})")
+    p.add_argument("--only", nargs="+", choices=list(FIGURES) + list(SHAPES), metavar="NAME",
+                   help=f"make only these figures ({', '.join(FIGURES)}; the shape designs "
+                        f"{', '.join(SHAPES)} are made only when named)")
     args = p.parse_args(argv)
     out = Path(args.out)
     prog = p.prog
@@ -136,7 +169,7 @@ def main(argv=None):
             print(f"{prog}: error: the {name} figure failed (exit status {code})",
                   file=sys.stderr)
             return code
-        print(out / FIGURES[name])
+        print(out / (SHAPES[name][0] if name in SHAPES else FIGURES[name]))
     return 0
 
 

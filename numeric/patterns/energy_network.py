@@ -20,6 +20,7 @@ import math
 import numpy as np
 import scipy.sparse as sp
 
+from numeric.exports.topology import merged_labels
 from numeric.input.numbers import real_input_float
 
 __all__ = ["SPRING_PAIRS", "SpringNetwork"]
@@ -66,21 +67,8 @@ def _hinge_ids(hinges, P):
 
 def _components(corner_vertex, V):
     """Number of connected pieces of the panels joined at shared vertices."""
-    parent = list(range(V))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for row in corner_vertex:
-        r0 = find(int(row[0]))
-        for v in row[1:]:
-            rv = find(int(v))
-            if rv != r0:
-                parent[rv] = r0
-    return len({find(i) for i in range(V)})
+    pairs = [(int(row[0]), int(v)) for row in corner_vertex for v in row[1:]]
+    return merged_labels(V, pairs)[1]
 
 
 class SpringNetwork:
@@ -117,24 +105,11 @@ class SpringNetwork:
         self.P = P = corners.shape[0]
         self.rest_corners = corners
 
-        # union-find over hinge groups: corner (p, c) -> vertex
-        parent = list(range(4 * P))
-
-        def find(i):
-            while parent[i] != i:
-                parent[i] = parent[parent[i]]
-                i = parent[i]
-            return i
-
-        for ids in _hinge_ids(hinges, P):
-            for i in ids[1:]:
-                ra, rb = find(ids[0]), find(i)
-                if ra != rb:
-                    parent[rb] = ra
-        roots = [find(i) for i in range(4 * P)]
-        uniq, vid = np.unique(roots, return_inverse=True)
+        # hinge groups merged: corner (p, c) -> vertex
+        pairs = [(ids[0], i) for ids in _hinge_ids(hinges, P) for i in ids[1:]]
+        vid, V = merged_labels(4 * P, pairs)
         self.corner_vertex = vid.reshape(P, 4)
-        self.V = V = len(uniq)
+        self.V = V
         for p in range(P):
             if len(set(self.corner_vertex[p])) != 4:
                 raise ValueError(f"panel {p} has two corners in the same hinge group")

@@ -3,9 +3,9 @@ deployed shell at ``omega*`` has its rim on the circle ``x = lam0`` of the spher
 
 ``tess.design_shape(omega_star, circle=lam0)`` (:func:`design_shape`):
 
-1. *Start* (SM): ``tess`` itself when it is compatible at ``omega*`` (largest hinge gap at
-   most ``1e-10`` times the side), else the pattern moved there by :func:`design`
-   (eq:supp-sp-opt-loop, boundary fixed).
+1. *Start* (SM): ``tess`` itself when it is compatible at ``omega*``, else the pattern moved
+   there by :func:`design` (eq:supp-sp-opt-loop, boundary fixed), with a continuation in the
+   side where the direct design fails (:mod:`numeric.patterns.shape_start`).
 2. *Frame*: the deployed shell of the start (:func:`deploy`) is turned so that the plane
    fitted to its rim is ``x = const`` with the shell on the side of larger ``x`` (the SM's
    rotation ``R``; afterwards the frame is an unknown of the solver).
@@ -34,9 +34,11 @@ from numeric.patterns.inputs import int_option, pattern_arg, progress_arg, real_
 from numeric.patterns.placement import Configuration, deploy
 from numeric.patterns.progress import Progress
 from numeric.patterns.shape_system import ShapeSystem
-from numeric.patterns.shape_solve import solve_shape
+from numeric.patterns.shape_solve import solve_shape, solve_shape_scipy
+from numeric.patterns.shape_start import compatible_start
 
-__all__ = ["design_shape", "ShapeResult", "circle_distance", "rotate_configuration"]
+__all__ = ["design_shape", "ShapeResult", "circle_distance", "rotate_configuration",
+           "panel_area"]
 
 
 class ShapeResult:
@@ -48,7 +50,8 @@ class ShapeResult:
     largest hinge gap of ``configuration`` and the great-circle residual of ``tess``),
     ``hinge_gap``, ``great_circle_residual``, ``iterations``, ``seconds``, ``message``,
     ``start`` (the compatible start pattern), ``audit`` (the dict of
-    :func:`numeric.patterns.shape_audit.audit`), ``success``.
+    :func:`numeric.patterns.shape_audit.audit`), ``success``, ``area_ratio`` (S_dome / S_square:
+    the cap ``x >= lam0`` over the area of the pattern's panels, main text ``area.dome``).
     """
 
     def __init__(self, **kw):
@@ -63,6 +66,9 @@ class ShapeResult:
                 "great_circle_residual": self.great_circle_residual,
                 "cut_ratio_range": [float(min(kb.min(), kd.min())),
                                     float(max(kb.max(), kd.max()))],
+                "area_ratio": self.area_ratio,
+                "start_cut_ratio_range": [float(min(a.min() for a in self.start.cut_ratios())),
+                                          float(max(a.max() for a in self.start.cut_ratios()))],
                 "iterations": self.iterations, "seconds": self.seconds,
                 "success": self.success, "message": self.message,
                 "audit": {k: v for k, v in self.audit.items()}}
@@ -80,6 +86,21 @@ def circle_distance(points, lam, K=1.0):
     rho0 = math.sqrt(max(1.0 / K - lam * lam, 0.0))
     rho = np.hypot(P[:, 1], P[:, 2])
     return float(np.max(np.hypot(P[:, 0] - lam, rho - rho0)))
+
+
+def panel_area(corners, K=1.0):
+    """Total area of spherical quadrilaterals ``corners`` (P, 4, 3) on the sphere of radius
+    ``1/sqrt(K)`` (each split into two triangles; Van Oosterom-Strackee excess)."""
+    R = 1 / math.sqrt(K)
+    C = np.asarray(corners, dtype=float) / R
+    total = 0.0
+    for a, b, c in ((0, 1, 2), (0, 2, 3)):
+        A, B, D = C[:, a], C[:, b], C[:, c]
+        num = np.abs(np.einsum("ij,ij->i", A, np.cross(B, D)))
+        den = 1 + np.einsum("ij,ij->i", A, B) + np.einsum("ij,ij->i", B, D) + \
+            np.einsum("ij,ij->i", D, A)
+        total += float(np.sum(2 * np.arctan2(num, den)))
+    return total * R * R
 
 
 def rotate_configuration(cfg, R):
@@ -114,7 +135,17 @@ def _frame(Y, rim):
     return np.eye(3) + s * Kx + (1 - c) * Kx @ Kx
 
 
-def _options(omega_star, circle, min_spacing, maxiter, tol, progress):
+def _options(omega_star, circle, min_spacing, maxiter, tol, progress, method, kbounds):
+    if not isinstance(method, str) or method not in ("trust-constr", "lm"):
+        raise DesignError(f"method must be 'trust-constr' or 'lm', got {method!r}"[:200])
+    if isinstance(kbounds, (str, bytes)) or not hasattr(kbounds, "__len__") or \
+            len(kbounds) != 2:
+        raise DesignError(f"kbounds must be a pair (lo, hi) with 0 < lo < hi < 1, got "
+                          f"{kbounds!r}"[:200])
+    klo = real_arg(kbounds[0], "kbounds[0]", "(0, 1)", DesignError)
+    khi = real_arg(kbounds[1], "kbounds[1]", "(0, 1)", DesignError)
+    if not 0 < klo < khi < 1:
+        raise DesignError(f"kbounds must satisfy 0 < lo < hi < 1, got ({klo!r}, {khi!r})")
     w = real_arg(omega_star, "omega_star", "(0, pi)", DesignError)
     if not 0 < w < math.pi:
         raise DesignError(f"omega_star must be an angle in radians in (0, pi), got {w!r}")
@@ -122,26 +153,41 @@ def _options(omega_star, circle, min_spacing, maxiter, tol, progress):
     min_spacing = real_option(min_spacing, "min_spacing", 1e-6, 1.0, DesignError)
     maxiter = int_option(maxiter, "maxiter", 1, 100000, DesignError)
     tol = real_option(tol, "tol", 1e-15, 1.0, DesignError, open_lo=False)
-    return w, lam, min_spacing, maxiter, tol, progress_arg(progress, error=DesignError)
+    return (w, lam, min_spacing, maxiter, tol, progress_arg(progress, error=DesignError),
+            (klo, khi))
 
 
-def design_shape(tess, omega_star, circle=-0.2, min_spacing=0.3, maxiter=300, tol=1e-8,
-                 progress=False, raise_on_failure=True):
+def design_shape(tess, omega_star, circle=-0.2, min_spacing=0.3, maxiter=None, tol=1e-8,
+                 progress=False, raise_on_failure=True, method="lm",
+                 kbounds=(0.05, 0.95), void_min=1e-3):
     """Pattern whose deployed rim at ``omega_star`` lies on the circle ``x = circle``
     (eq:sp-opt-shape; module docstring).
 
     ``omega_star``: the angle in radians in (0, pi) (e.g. ``0.6*math.pi``); ``circle``: lam0
     with ``|lam0| sqrt(K) < 1``; ``min_spacing`` in (0, 1]: consecutive boundary parameters
     stay at least ``min_spacing / N`` apart (uniform: ``1/N``); ``maxiter`` 1..100000;
-    ``tol``: required ``max_circle_distance`` (a length); ``progress=True``: bar on stderr.
+    ``tol``: required ``max_circle_distance`` (a length); ``progress=True``: bar on stderr;
+    ``method``: "lm" (default; the Levenberg-Marquardt SQP of
+    :mod:`numeric.patterns.shape_solve`, ``maxiter`` default 300, every accepted step checked
+    against the package's kinematic deployment) or "trust-constr" (scipy, default 3000
+    iterations; its iterates are not checked, so it may end on another branch of the
+    deployment, which the result's ``hinge_gap`` and audit then show);
+    ``kbounds``: the cut ratios stay in ``(lo, hi)``; ``void_min`` (>= 0, or None): every
+    deployed void stays convex with ``det[y_prev, y_v, y_next] >= void_min`` at its vertices
+    (unit sphere; ``lm`` only), which keeps omega* away from the end of the feasible range
+    (a void angle reaching pi) so that the state is not singular.
     Needs K > 0 and M, N >= 3.  Returns a :class:`ShapeResult`.  Raises :class:`DesignError`
     (a ValueError) for bad arguments, when the start cannot be made compatible at omega*,
     or when the rim stays farther than ``tol`` from the circle (``raise_on_failure=True``;
     the message gives the distance and the residuals, ``err.result`` the best design found).
     """
     pattern_arg(tess, error=DesignError)
-    w, lam0, min_spacing, maxiter, tol, progress = _options(omega_star, circle, min_spacing,
-                                                             maxiter, tol, progress)
+    if maxiter is None:
+        maxiter = 3000 if method == "trust-constr" else 300
+    w, lam0, min_spacing, maxiter, tol, progress, kbounds = _options(
+        omega_star, circle, min_spacing, maxiter, tol, progress, method, kbounds)
+    if void_min is not None:
+        void_min = real_option(void_min, "void_min", 0.0, 0.1, DesignError, open_lo=False)
     K = float(tess.K)
     if not K > 0:
         raise DesignError(f"design_shape needs a sphere (K > 0), got K = {K!r}")
@@ -155,16 +201,21 @@ def design_shape(tess, omega_star, circle=-0.2, min_spacing=0.3, maxiter=300, to
     rk = math.sqrt(K)
     with Progress(progress, f"shape {tess.M}x{tess.N}") as bar:
         bar.postfix("start: compatible at omega*")
-        start = _compatible_start(tess, cs)
+        start = compatible_start(tess, cs, bar)
         cfg = deploy(start, cs)
         system = ShapeSystem(start, cs)
         Y = np.zeros((system.npts, 3))
         Y[system.slot_point] = cfg.corners.reshape(-1, 3) * rk
         Y = Y @ _frame(Y, system.rim).T
         z0 = np.concatenate([system.pattern_vector(start.G, start.t_boundary), Y.reshape(-1)])
-        out = solve_shape(system, z0, lam0 * rk, min_spacing=min_spacing, maxiter=maxiter,
-                          tol=tol * rk / 10, bar=bar,
-                          accept=lambda z: _kinematic(start, system, z, cs) is not None)
+        if method == "lm":
+            out = solve_shape(system, z0, lam0 * rk, min_spacing=min_spacing, maxiter=maxiter,
+                              tol=tol * rk / 10, bar=bar, kbounds=kbounds, void_min=void_min,
+                              accept=lambda z: _kinematic(start, system, z, cs) is not None)
+        else:
+            out = solve_shape_scipy(system, z0, lam0 * rk, min_spacing=min_spacing,
+                                    maxiter=maxiter, tol=tol * rk / 10, bar=bar,
+                                    kbounds=kbounds)
     result = _result(start, system, out, w, lam0, tol, time.perf_counter() - t0)
     if raise_on_failure and not result.success:
         err = DesignError(
@@ -175,26 +226,6 @@ def design_shape(tess, omega_star, circle=-0.2, min_spacing=0.3, maxiter=300, to
         err.result = result
         raise err
     return result
-
-
-def _compatible_start(tess, cs):
-    tol = 1e-10 * float(tess.side)
-    try:
-        gap = float(deploy(tess, cs).max_residual)
-    except DeploymentDomainError as exc:
-        gap, reason = math.inf, str(exc)
-    else:
-        reason = None
-    if gap <= tol:
-        return tess
-    from numeric.patterns.design import design
-
-    try:
-        return design(tess, cs).tess
-    except DesignError as exc:
-        raise DesignError(f"the start pattern is not compatible at cos(omega*) = {cs!r} "
-                          f"({reason or f'hinge gap {gap:.2e}'}) and design() could not make "
-                          f"it so: {exc}") from None
 
 
 def _pattern_of(start, system, z):
@@ -237,7 +268,10 @@ def _result(start, system, out, w, lam0, tol, seconds):
     gap = float(cfg.max_residual)
     gc = float(tess.great_circle_residual()) / rk
     rep = audit(tess.corners(), cfg.corners, tess.hinges(), float(start.K), lam0)
-    return ShapeResult(tess=tess, configuration=cfg, lam=lam0, lam0=lam0, omega_star=w,
+    K = float(start.K)
+    r = 1 / math.sqrt(K)
+    area_ratio = 2 * math.pi * r * (r - lam0) / panel_area(tess.corners(), K)
+    return ShapeResult(area_ratio=area_ratio, tess=tess, configuration=cfg, lam=lam0, lam0=lam0, omega_star=w,
                        max_circle_distance=dist, constraint_residual=max(gap, gc),
                        hinge_gap=gap, great_circle_residual=gc,
                        iterations=out["iterations"], seconds=seconds, message=out["message"],

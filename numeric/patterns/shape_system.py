@@ -42,6 +42,7 @@ import math
 import numpy as np
 import scipy.sparse as sps
 
+from numeric.exports.topology import merged_labels
 from numeric.patterns.solver import corners_gnomonic
 
 __all__ = ["ShapeSystem"]
@@ -91,26 +92,15 @@ class ShapeSystem:
                 bmap[v] = (key, i, -1)
         self.bmap = bmap
         self.nt = len(self.t_slots)
-        # deployed points: corner slots merged at the hinges (union-find)
+        # deployed points: corner slots merged at the hinges
         P = len(L.panel_ids)
-        parent = list(range(4 * P))
-
-        def find(a):
-            while parent[a] != a:
-                parent[a] = parent[parent[a]]
-                a = parent[a]
-            return a
-
         opened = {frozenset(h) for h in open_hinges}
-        self.open_pairs = []
+        self.open_pairs, closed = [], []
         for (pa, ca), (pb, cb) in tess.hinges():
-            if frozenset(((pa, ca), (pb, cb))) in opened:
-                self.open_pairs.append((4 * pa + ca, 4 * pb + cb))
-                continue
-            parent[find(4 * pa + ca)] = find(4 * pb + cb)
-        roots = {}
-        self.slot_point = np.array([roots.setdefault(find(s), len(roots)) for s in range(4 * P)])
-        self.npts = len(roots)
+            pair = (4 * pa + ca, 4 * pb + cb)
+            (self.open_pairs if frozenset(((pa, ca), (pb, cb))) in opened else closed).append(pair)
+        self.slot_point, npts = merged_labels(4 * P, closed)
+        self.npts = npts
         self.point_vertex = np.zeros(self.npts, dtype=int)
         pv = L.panel_vertices.reshape(-1)
         self.point_vertex[self.slot_point] = pv
@@ -167,6 +157,44 @@ class ShapeSystem:
             X[v] = (math.sin((1 - tt) * s) * A + math.sin(tt * s) * B) / math.sin(s)
             dt[v] = s * (-math.cos((1 - tt) * s) * A + math.cos(tt * s) * B) / math.sin(s)
         return X, dg, dt
+
+    def void_points(self):
+        """Deployed point of each void vertex ``F2, X1, F1, X2``, shape (n_voids, 4): the
+        corner of the panel that holds the void edge to the next vertex."""
+        cache = self.__dict__.get("_void_points")
+        if cache is None:
+            L = self.layout
+            pv = L.panel_vertices.tolist()
+            out = np.zeros((len(L.nodes), 4), dtype=int)
+            for k, (A, B, C, D) in enumerate(L.void_panels):
+                for r, P in enumerate((A, B, C, D)):
+                    v = L.void_vertices[k][r]
+                    out[k, r] = self.slot_point[4 * P + pv[P].index(v)]
+            self._void_points = cache = out
+        return cache
+
+    def void_jacobian(self, z):
+        """``(d, J)``: ``d = det[y_prev, y_v, y_next]`` at the four vertices of every deployed
+        void (concatenated by role: all F2, all X1, all F1, all X2) and the sparse Jacobian.
+        A void is convex with its angles in (0, pi) iff its four values have the sign of a
+        convex void; one of them reaching 0 is the end of the feasible domain."""
+        Y = self.split(z)[2]
+        V = self.void_points()
+        n = len(V)
+        vals, rows, cols, data = [], [], [], []
+        for r in range(4):
+            a, b, c = V[:, (r - 1) % 4], V[:, r], V[:, (r + 1) % 4]
+            A, B, C = Y[a], Y[b], Y[c]
+            vals.append(np.einsum("ij,ij->i", A, np.cross(B, C)))
+            rr = r * n + np.arange(n)
+            for pts, g in ((a, np.cross(B, C)), (b, np.cross(C, A)), (c, np.cross(A, B))):
+                for k in range(3):
+                    rows.append(rr)
+                    cols.append(self.n_pattern + 3 * pts + k)
+                    data.append(g[:, k])
+        J = sps.csr_matrix((np.concatenate(data), (np.concatenate(rows), np.concatenate(cols))),
+                           shape=(4 * n, self.n))
+        return np.concatenate(vals), J
 
     def ratio_jacobian(self, z):
         """``(k, J)``: the cut ratios ``k = (kb, kd)`` of every slit (concatenated, node

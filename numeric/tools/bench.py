@@ -36,7 +36,7 @@ import numpy as np
 
 from numeric.input.precision import result, to_ctx, working
 from numeric.slits import reference as _ref
-from numeric.tools import bench_energy, bench_pattern
+from numeric.tools import bench_energy, bench_pattern, bench_shape
 from numeric.tools.bench_timing import fmt_time, fmt_timing, machine_info, per_unit, timed
 
 __all__ = ["collect", "format_report", "loop_rows", "machine_info", "format_loop_table",
@@ -277,8 +277,9 @@ def _jsonable(v):
 
 #: The row groups after the loop table: (report key, module with ``rows(quick)``).
 OPTIONAL_GROUPS = (("pattern", "numeric.tools.bench_pattern"),
-                   ("energy", "numeric.tools.bench_energy"))
-_GROUPS = {"pattern": bench_pattern, "energy": bench_energy}
+                   ("energy", "numeric.tools.bench_energy"),
+                   ("shape", "numeric.tools.bench_shape"))
+_GROUPS = {"pattern": bench_pattern, "energy": bench_energy, "shape": bench_shape}
 
 
 def collect(quick=False, progress=None):
@@ -365,6 +366,8 @@ def format_report(report):
                     "clock; exponent_cpu: CPU time)"],
         "energy": ["Newton, first steps and SLSQP baseline: the same first steps of the same "
                    "5x5 path; speedup = median SLSQP / median Newton over those steps"],
+        "shape": ["design_shape from the same compatible start (built once, untimed) with the "
+                  "same number of iterations; the rim distance each method reached"],
     }
     for name, module in OPTIONAL_GROUPS:
         extra = report.get(name)

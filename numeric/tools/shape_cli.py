@@ -15,6 +15,8 @@ import json
 import math
 import sys
 
+import numpy as np
+
 from numeric.tools.args import (Parser, add_quiet, integer, output_path, real,
                                 with_progress)
 
@@ -43,8 +45,14 @@ def build_parser(prog="sqk shape"):
                    help="uniform cut ratio of the start pattern (k^b = k^d)")
     p.add_argument("--min-spacing", default="0.3", type=real(0, 1, True),
                    help="boundary parameters stay at least this / N apart (uniform: 1)")
-    p.add_argument("--maxiter", default=300, type=integer(1, 100000),
-                   help="iterations of the solver")
+    p.add_argument("--void-min", default="1e-3", type=real(0, 0.1),
+                   help="every deployed void stays convex: det[y_prev, y_v, y_next] >= this at "
+                        "its vertices (unit sphere), so omega* stays inside the feasible range")
+    p.add_argument("--method", default="lm", choices=("lm", "trust-constr"),
+                   help="solver: the Levenberg-Marquardt SQP (each step checked against the kinematic "
+                        "deployment) or scipy's trust-constr")
+    p.add_argument("--maxiter", default=None, type=integer(1, 100000),
+                   help="iterations of the solver (default: 300 lm, 3000 trust-constr)")
     p.add_argument("--tol", default="1e-8", type=real(1e-15, 1),
                    help="required largest distance of the rim to the circle")
     p.add_argument("--best", action="store_true",
@@ -55,6 +63,12 @@ def build_parser(prog="sqk shape"):
                    help="write the deployed shell as a Wavefront OBJ file")
     p.add_argument("--png", type=output_path, metavar="FILE",
                    help="write a PNG: the pattern and the shell with the target circle")
+    p.add_argument("--energy", type=output_path, metavar="FILE",
+                   help="also compute the multispring energy path from -1 through omega* to "
+                        "the end of the feasible range (bistability) and plot it (PNG)")
+    p.add_argument("--mirror", type=output_path, metavar="FILE",
+                   help="write the shell and its mirror image in x = 0 as one OBJ (for a "
+                        "hemisphere, circle 0: the two close the sphere)")
     add_quiet(p)
     return p
 
@@ -82,15 +96,39 @@ def _run(args):
     try:
         res = with_progress(tess.design_shape, args.omega_star, circle=args.circle,
                             min_spacing=args.min_spacing, maxiter=args.maxiter, tol=args.tol,
-                            progress=show)
+                            method=args.method, void_min=args.void_min, progress=show)
     except DesignError as exc:
         res = getattr(exc, "result", None)
         if res is None or not args.best:
             raise
         print(f"sqk shape: warning: {exc}".split("; the best design")[0], file=sys.stderr)
+    extra = {}
+    if args.energy:
+        from numeric.exports.shape_plot import energy_figure
+        from numeric.patterns.shape_checks import bistability
+
+        b = bistability(res.tess, math.cos(args.omega_star), progress=show)
+        energy_figure(b["cos_omegas"], b["energies"], math.cos(args.omega_star), args.energy,
+                      title=f"{args.M} x {args.N} design: zero energy at cos(omega) = -1 and "
+                            f"{math.cos(args.omega_star):.4g}")
+        extra["bistability"] = b
+    if args.mirror:
+        from numeric.exports.export import obj_text
+        from numeric.patterns.shape_audit import square_rim
+        from numeric.patterns.shape_checks import mirror_shell
+
+        shell = res.configuration.corners
+        mirrored, miss = mirror_shell(shell, square_rim(res.tess.corners()))
+        ids = res.tess.panel_ids
+        with open(args.mirror, "w") as fh:
+            fh.write(obj_text(np.concatenate([shell, mirrored]),
+                              ids + [(i, j + res.tess.N) for i, j in ids]))
+        extra["mirror_miss"] = miss
     if args.out:
+        doc = shape_document(res)
+        doc.update(extra)
         with open(args.out, "w") as fh:
-            json.dump(shape_document(res), fh)
+            json.dump(doc, fh)
     if args.obj:
         from numeric.exports.export import obj_text
 
@@ -105,6 +143,11 @@ def _run(args):
     s = res.summary()
     s.pop("audit")
     s["audit_passed"] = bool(res.audit["passed"])
+    if "bistability" in extra:
+        b = extra["bistability"]
+        s.update(bistable=b["bistable"], zero_states=b["zero_states"], barrier=b["barrier"])
+    if "mirror_miss" in extra:
+        s["mirror_miss"] = extra["mirror_miss"]
     print(json.dumps({"command": "shape", "M": args.M, "N": args.N, **s}))
     return 0
 

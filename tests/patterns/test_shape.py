@@ -187,7 +187,8 @@ def test_cli_shape_best_and_failure(tmp_path):
     r = _sqk(*base, cwd=tmp_path)
     assert r.returncode == 1 and "did not reach the circle" in r.stderr
     assert "Traceback" not in r.stderr
-    r = _sqk(*base, "--best", "--out", "d.json", "--obj", "d.obj", "--png", "d.png", cwd=tmp_path)
+    r = _sqk(*base, "--best", "--out", "d.json", "--obj", "d.obj", "--png", "d.png",
+             "--energy", "e.png", "--mirror", "m.obj", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     info = json.loads(r.stdout)
     assert info["command"] == "shape" and info["constraint_residual"] < 1e-10
@@ -198,6 +199,151 @@ def test_cli_shape_best_and_failure(tmp_path):
     assert len(doc["deployed"]["corners"]) == 16
     assert (tmp_path / "d.obj").read_text().count("\nf ") >= 15
     assert (tmp_path / "d.png").stat().st_size > 10000
+    assert (tmp_path / "e.png").stat().st_size > 10000
+    assert (tmp_path / "m.obj").read_text().count("\nf ") == 32
+    assert info["bistable"] is True and "mirror_miss" in info
+    assert doc["bistability"]["bistable"] is True
     r = _sqk("shape", "--side", "0.3*pi", "--omega-star", "4", "--circle", "0.1",
              cwd=tmp_path)
     assert r.returncode == 2 and "omega-star" in r.stderr
+
+
+def test_bistability_of_a_compatible_design(start):
+    from numeric.patterns.shape_checks import bistability
+
+    b = bistability(start, C_STAR, before=8, after=4)
+    assert b["bistable"]
+    assert max(b["zero_states"]) < 1e-20 < b["barrier"]
+    assert b["cos_omegas"][0] == -1.0 and b["cos_omegas"][8] == C_STAR
+    # mutant: the k = 1/2 pattern is compatible only at -1 and 1 (Corollary 1), so its energy
+    # at cos(omega) = 0 is positive and it is not bistable there
+    plain = Tessellation.square(4, 4, 0.3 * math.pi, 1, kb=0.5)
+    m = bistability(plain, C_STAR, before=8, after=4)
+    assert not m["bistable"] and m["zero_states"][1] > 1e-8
+
+
+def test_mirror_shell_against_the_reflection(start):
+    from numeric.patterns.shape_checks import mirror_shell
+
+    Y = deploy(start, C_STAR).corners
+    rim = square_rim(start.corners())
+    m, miss = mirror_shell(Y, rim)
+    # independent: a point and its reflection in x = 0 are 2|x| apart
+    assert abs(miss - max(2 * abs(Y[p][c][0]) for p, c in rim)) < 1e-15
+    # each mirrored panel is still counter-clockwise seen from outside
+    P = m[0]
+    n = np.cross(P[1] - P[0], P[2] - P[1])
+    assert n @ P.mean(axis=0) > 0
+    flat = Y.copy()
+    flat[..., 0] = 0.0
+    assert mirror_shell(flat, rim)[1] == 0.0
+
+
+def test_trust_constr_method_and_option_errors(start):
+    res = design_shape(start, math.pi / 2, circle=0.65, maxiter=5, method="trust-constr",
+                       raise_on_failure=False)
+    assert res.constraint_residual < 1e-6 or not res.audit["hinge_ok"]
+    with pytest.raises(DesignError, match="method"):
+        design_shape(start, math.pi / 2, circle=0.65, method="newton")
+    with pytest.raises(DesignError, match="kbounds"):
+        design_shape(start, math.pi / 2, circle=0.65, kbounds=(0.6, 0.4))
+
+
+def test_reduced_dome_keeps_every_constraint():
+    """The Fig. 4 dome on a 4 x 4 pattern (s = 0.465 pi, omega* = 0.6 pi, x = -0.2): the
+    start is made compatible by design(); a few solver steps keep it compatible and move the
+    rim towards the circle."""
+    t = Tessellation.square(4, 4, 0.465 * math.pi, 1, kb=0.5)
+    res = design_shape(t, 0.6 * math.pi, circle=-0.2, maxiter=4, raise_on_failure=False)
+    one = design_shape(res.start, 0.6 * math.pi, circle=-0.2, maxiter=1,
+                       raise_on_failure=False)
+    assert res.max_circle_distance <= one.max_circle_distance
+    assert res.hinge_gap < 1e-10 and res.audit["congruence_ok"] and res.audit["overlap_ok"]
+
+
+@pytest.mark.slow
+def test_small_circle_design_fig_s8():
+    """Fig. S8 (6 x 6, s = 0.3 pi, omega* = pi/2, x = 0.65): the best design found keeps every
+    constraint, is bistable, and brings the rim to within 0.12 of the circle (the circle
+    itself is not reached: README)."""
+    from numeric.patterns.shape_checks import bistability
+
+    t = Tessellation.square(6, 6, 0.3 * math.pi, 1, kb=0.5)
+    res = design_shape(t, math.pi / 2, circle=0.65, raise_on_failure=False)
+    assert res.max_circle_distance < 0.12
+    a = res.audit
+    assert a["congruence_ok"] and a["sphere_ok"] and a["overlap_ok"]
+    assert res.hinge_gap < 1e-9
+    assert bistability(res.tess, 0.0)["bistable"]
+
+
+def test_start_by_continuation_in_the_side():
+    """5 x 5, s = 0.465 pi, omega* = 0.6 pi: design() alone leaves the feasible domain of the
+    relaxed tessellation; the continuation in the side finds a start that the package's
+    kinematics confirms (every hinge closed at omega*), with every void convex."""
+    from numeric.patterns.shape_start import compatible_start
+
+    t = Tessellation.square(5, 5, 0.465 * math.pi, 1, kb=0.5)
+    c = math.cos(0.6 * math.pi)
+    with pytest.raises(DesignError):
+        t.design(c)
+    s = compatible_start(t, c)
+    cfg = deploy(s, c)
+    assert cfg.max_residual < 1e-10
+    assert cfg.overlap == 0.0
+    assert s.great_circle_residual() < 1e-14
+    assert s.side == t.side and s.t_boundary == t.t_boundary
+    kb, kd = s.cut_ratios()
+    assert 0.05 <= min(kb.min(), kd.min()) and max(kb.max(), kd.max()) <= 0.95
+    # every void angle of the kinematic deployment is in (0, pi)
+    assert all(0 < a < math.pi for st in cfg.angles.values() for a in st)
+
+
+def test_panel_area_against_the_closed_form():
+    """The panels of a pattern tile the spherical square: their area is the closed form of
+    sqk_symbolic.area.square_area (Girard), and the Fig. 4 dome ratio is about 2."""
+    import sympy as sp
+
+    from numeric.patterns.shape import panel_area
+    from sqk_symbolic.area import square_area
+
+    s = 0.465 * math.pi
+    t = Tessellation.square(4, 4, s, 1, kb=0.45, kd=0.55)
+    exact = float(square_area(sp.Rational(93, 200) * sp.pi))
+    assert abs(panel_area(t.corners()) - exact) < 1e-12
+    assert abs(2 * math.pi * 1.2 / exact - 2.0) < 0.05
+    # curvature scaling: the same angular square on a sphere of radius 2 has 4 times the area
+    t2 = Tessellation.square(4, 4, 2 * s, 0.25, kb=0.45, kd=0.55)
+    assert abs(panel_area(t2.corners(), 0.25) - 4 * exact) < 1e-11
+
+
+def test_ratio_and_void_jacobians_against_central_differences(start):
+    S = ShapeSystem(start, C_STAR)
+    z = _z(S, start, C_STAR)
+    k, Jk = S.ratio_jacobian(z)
+    kb, kd = start.cut_ratios()
+    nodes = np.array(start.layout.nodes) - 1
+    assert np.max(np.abs(k - np.concatenate([kb[tuple(nodes.T)], kd[tuple(nodes.T)]]))) < 1e-13
+    d, Jd = S.void_jacobian(z)
+    rng = np.random.default_rng(3)
+    for fn, J in ((S.ratio_jacobian, Jk), (S.void_jacobian, Jd)):
+        dz = rng.normal(size=S.n) * 1e-6
+        fd = (fn(z + dz)[0] - fn(z - dz)[0]) / 2
+        assert np.max(np.abs(fd - J @ dz)) < 1e-11 * max(1.0, np.max(np.abs(J @ dz)))
+
+
+def test_void_determinants_are_the_convexity_of_the_voids(start):
+    """At the kinematic state every void angle is in (0, pi) (the package's slit angles):
+    every determinant is positive; the undeployed (closed) voids have all four zero."""
+    S = ShapeSystem(start, C_STAR)
+    d, _ = S.void_jacobian(_z(S, start, C_STAR))
+    assert np.all(d > 0)
+    cfg = deploy(start, C_STAR)
+    assert all(0 < a < math.pi for st in cfg.angles.values() for a in st)
+    closed = ShapeSystem(start, -1.0)
+    Y = np.zeros((closed.npts, 3))
+    Y[closed.slot_point] = start.corners().reshape(-1, 3)
+    z = np.concatenate([closed.pattern_vector(start.G, start.t_boundary), Y.reshape(-1)])
+    assert np.max(np.abs(closed.void_jacobian(z)[0])) < 1e-15
+    with pytest.raises(DesignError, match="void_min"):
+        design_shape(start, math.pi / 2, circle=0.65, void_min=-1)
