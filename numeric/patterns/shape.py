@@ -31,7 +31,8 @@ import numpy as np
 
 from numeric.patterns.errors import DeploymentDomainError, DesignError, PatternError
 from numeric.patterns.inputs import int_option, pattern_arg, progress_arg, real_arg, real_option
-from numeric.patterns.placement import Configuration, deploy
+from numeric.patterns.placement import Configuration, deploy, feasible_top
+from numeric.patterns.propagation import propagate
 from numeric.patterns.progress import Progress
 from numeric.patterns.shape_system import ShapeSystem
 from numeric.patterns.shape_solve import solve_shape, solve_shape_scipy
@@ -159,7 +160,7 @@ def _options(omega_star, circle, min_spacing, maxiter, tol, progress, method, kb
 
 def design_shape(tess, omega_star, circle=-0.2, min_spacing=0.3, maxiter=None, tol=1e-8,
                  progress=False, raise_on_failure=True, method="lm",
-                 kbounds=(0.05, 0.95), void_min=1e-3):
+                 kbounds=(0.05, 0.95), void_min=1e-3, range_margin=0.02):
     """Pattern whose deployed rim at ``omega_star`` lies on the circle ``x = circle``
     (eq:sp-opt-shape; module docstring).
 
@@ -173,9 +174,13 @@ def design_shape(tess, omega_star, circle=-0.2, min_spacing=0.3, maxiter=None, t
     iterations; its iterates are not checked, so it may end on another branch of the
     deployment, which the result's ``hinge_gap`` and audit then show);
     ``kbounds``: the cut ratios stay in ``(lo, hi)``; ``void_min`` (>= 0, or None): every
-    deployed void stays convex with ``det[y_prev, y_v, y_next] >= void_min`` at its vertices
-    (unit sphere; ``lm`` only), which keeps omega* away from the end of the feasible range
-    (a void angle reaching pi) so that the state is not singular.
+    deployed void stays convex with ``det[y_prev, y_v, y_next] >= void_min`` at its four
+    corners (unit sphere; the sine of the corner's angle times the lengths of its two sides,
+    :meth:`ShapeSystem.void_jacobian`: it keeps every void angle off 0 and pi and small voids
+    from closing; ``lm`` only); ``range_margin`` in [0, 1):
+    every accepted step keeps the pattern deployable
+    to ``cos(omega*) + range_margin`` (at most half the start's own room), so that omega* is
+    not at the end of the feasible range, where the kinematics folds (``lm`` only).
     Needs K > 0 and M, N >= 3.  Returns a :class:`ShapeResult`.  Raises :class:`DesignError`
     (a ValueError) for bad arguments, when the start cannot be made compatible at omega*,
     or when the rim stays farther than ``tol`` from the circle (``raise_on_failure=True``;
@@ -187,7 +192,9 @@ def design_shape(tess, omega_star, circle=-0.2, min_spacing=0.3, maxiter=None, t
     w, lam0, min_spacing, maxiter, tol, progress, kbounds = _options(
         omega_star, circle, min_spacing, maxiter, tol, progress, method, kbounds)
     if void_min is not None:
-        void_min = real_option(void_min, "void_min", 0.0, 0.1, DesignError, open_lo=False)
+        void_min = real_option(void_min, "void_min", 0.0, 0.5, DesignError, open_lo=False)
+    range_margin = real_option(range_margin, "range_margin", 0.0, 0.999, DesignError,
+                               open_lo=False)
     K = float(tess.K)
     if not K > 0:
         raise DesignError(f"design_shape needs a sphere (K > 0), got K = {K!r}")
@@ -208,10 +215,15 @@ def design_shape(tess, omega_star, circle=-0.2, min_spacing=0.3, maxiter=None, t
         Y[system.slot_point] = cfg.corners.reshape(-1, 3) * rk
         Y = Y @ _frame(Y, system.rim).T
         z0 = np.concatenate([system.pattern_vector(start.G, start.t_boundary), Y.reshape(-1)])
+        beyond = None
+        if range_margin > 0:
+            room = feasible_top(start) - cs
+            beyond = cs + min(range_margin, 0.5 * room) if room > 0 else None
         if method == "lm":
             out = solve_shape(system, z0, lam0 * rk, min_spacing=min_spacing, maxiter=maxiter,
                               tol=tol * rk / 10, bar=bar, kbounds=kbounds, void_min=void_min,
-                              accept=lambda z: _kinematic(start, system, z, cs) is not None)
+                              accept=lambda z: _kinematic(start, system, z, cs,
+                                                          beyond=beyond) is not None)
         else:
             out = solve_shape_scipy(system, z0, lam0 * rk, min_spacing=min_spacing,
                                     maxiter=maxiter, tol=tol * rk / 10, bar=bar,
@@ -235,12 +247,16 @@ def _pattern_of(start, system, z):
                                       system.t_boundary(z))
 
 
-def _kinematic(start, system, z, cs, tol=1e-9):
+def _kinematic(start, system, z, cs, tol=1e-9, beyond=None):
     """The package's own deployment of the pattern of ``z`` when it is the solver's shell
-    (largest hinge gap at most ``tol`` times the side: the same branch), else None."""
+    (largest hinge gap at most ``tol`` times the side: the same branch) and, with ``beyond``,
+    the pattern still deploys to cos(omega) = ``beyond`` (omega* inside its feasible range),
+    else None."""
     try:
         tess = _pattern_of(start, system, z)
         cfg = deploy(tess, cs)
+        if beyond is not None:
+            propagate(tess, beyond)
     except (PatternError, DeploymentDomainError):
         return None
     return (tess, cfg) if float(cfg.max_residual) <= tol * float(start.side) else None

@@ -17,8 +17,8 @@ objective of :meth:`ShapeSystem.objective_rows`,
 * the boundary parameters stay ordered, ``t_{k+1} - t_k >= min_spacing / N``;
 * the cut ratios stay in ``kbounds`` (measured on the vertices, exact Jacobian);
 * every deployed void stays convex with its angles in (0, pi): at each void vertex
-  ``det[y_prev, y_v, y_next] >= void_min`` (the end of the feasible domain of a slit is one of
-  these reaching 0; exact Jacobian).
+  ``det[y_prev, y_v, y_next] >= void_min`` (:meth:`ShapeSystem.void_jacobian`, exact
+  Jacobian; zero when the void angle there reaches 0 or pi).
 
 Method (``method="lm"``, :func:`solve_shape`): a Levenberg-Marquardt-regularised SQP.  Each
 step solves the sparse KKT system of ``min 1/2 d^T (A^T A + mu W) d + g^T d`` subject to the

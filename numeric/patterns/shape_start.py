@@ -34,7 +34,7 @@ from numeric.patterns.shape_system import ShapeSystem
 
 __all__ = ["compatible_start", "VOID_MIN_START"]
 
-#: the convexity margin of the voids in the side continuation (unit sphere)
+#: the convexity margin of the voids in the side continuation (det of every void corner)
 VOID_MIN_START = 1e-3
 
 

@@ -173,11 +173,14 @@ class ShapeSystem:
             self._void_points = cache = out
         return cache
 
-    def void_jacobian(self, z):
-        """``(d, J)``: ``d = det[y_prev, y_v, y_next]`` at the four vertices of every deployed
-        void (concatenated by role: all F2, all X1, all F1, all X2) and the sparse Jacobian.
-        A void is convex with its angles in (0, pi) iff its four values have the sign of a
-        convex void; one of them reaching 0 is the end of the feasible domain."""
+    def void_jacobian(self, z, normalized=False):
+        """``(v, J)``: at the four vertices of every deployed void (concatenated by role: all
+        F2, all X1, all F1, all X2) ``v = det[y_prev, y_v, y_next]`` (unit sphere: ``sin``
+        of the void angle there times ``|y_prev x y_v| |y_next x y_v|``, twice the area of
+        the corner's triangle to leading order) and its sparse Jacobian; ``normalized=True``:
+        ``v`` divided by those two lengths, the sine of the void angle itself.
+        A void is convex with its angles in (0, pi) iff its four values are positive; one of
+        them reaching 0 (an angle reaching pi) is the end of the feasible domain of the slit."""
         Y = self.split(z)[2]
         V = self.void_points()
         n = len(V)
@@ -185,16 +188,38 @@ class ShapeSystem:
         for r in range(4):
             a, b, c = V[:, (r - 1) % 4], V[:, r], V[:, (r + 1) % 4]
             A, B, C = Y[a], Y[b], Y[c]
-            vals.append(np.einsum("ij,ij->i", A, np.cross(B, C)))
-            rr = r * n + np.arange(n)
-            for pts, g in ((a, np.cross(B, C)), (b, np.cross(C, A)), (c, np.cross(A, B))):
-                for k in range(3):
-                    rows.append(rr)
-                    cols.append(self.n_pattern + 3 * pts + k)
-                    data.append(g[:, k])
+            det = np.einsum("ij,ij->i", A, np.cross(B, C))
+            AB, CB = np.cross(A, B), np.cross(C, B)
+            l1, l2 = np.linalg.norm(AB, axis=1), np.linalg.norm(CB, axis=1)
+            if not normalized:
+                vals.append(det)
+                grads = ((a, np.cross(B, C)), (b, np.cross(C, A)), (c, np.cross(A, B)))
+                self._void_rows(rows, cols, data, r, n, grads)
+                continue
+            v = det / (l1 * l2)
+            vals.append(v)
+            # d l1 = (AB / l1) . (dA x B + A x dB): d/dA = B x AB / l1, d/dB = AB x A / l1
+            dl1_a = np.cross(B, AB) / l1[:, None]
+            dl1_b = np.cross(AB, A) / l1[:, None]
+            dl2_c = np.cross(B, CB) / l2[:, None]
+            dl2_b = np.cross(CB, C) / l2[:, None]
+            ll = (l1 * l2)[:, None]
+            grads = ((a, np.cross(B, C) / ll - v[:, None] * dl1_a / l1[:, None]),
+                     (b, np.cross(C, A) / ll - v[:, None] * (dl1_b / l1[:, None]
+                                                              + dl2_b / l2[:, None])),
+                     (c, np.cross(A, B) / ll - v[:, None] * dl2_c / l2[:, None]))
+            self._void_rows(rows, cols, data, r, n, grads)
         J = sps.csr_matrix((np.concatenate(data), (np.concatenate(rows), np.concatenate(cols))),
                            shape=(4 * n, self.n))
         return np.concatenate(vals), J
+
+    def _void_rows(self, rows, cols, data, r, n, grads):
+        rr = r * n + np.arange(n)
+        for pts, g in grads:
+            for k in range(3):
+                rows.append(rr)
+                cols.append(self.n_pattern + 3 * pts + k)
+                data.append(g[:, k])
 
     def ratio_jacobian(self, z):
         """``(k, J)``: the cut ratios ``k = (kb, kd)`` of every slit (concatenated, node

@@ -5,8 +5,8 @@ it compatible at omega* if it is not (eq:supp-sp-opt-loop) and designs the patte
 deployed rim at omega* lies on the circle x = --circle (:func:`numeric.patterns.shape.
 design_shape`).  Prints a one-line JSON summary (distance to the circle, hinge closure,
 cut-ratio range, the audit of the deployed shell); ``--out`` writes the pattern schema plus the
-deployed shell and every figure, ``--obj`` the deployed shell, ``--png`` the pattern and the
-shell with the target circle.  When the rim does not reach the circle within --tol the command
+deployed shell and every figure, ``--obj`` and ``--fold`` the deployed shell, ``--png`` the
+pattern and the shell with the target circle.  When the rim does not reach the circle within --tol the command
 fails (exit 1) with the distance reached; ``--best`` writes and prints the best design instead.
 """
 from __future__ import annotations
@@ -45,9 +45,12 @@ def build_parser(prog="sqk shape"):
                    help="uniform cut ratio of the start pattern (k^b = k^d)")
     p.add_argument("--min-spacing", default="0.3", type=real(0, 1, True),
                    help="boundary parameters stay at least this / N apart (uniform: 1)")
-    p.add_argument("--void-min", default="1e-3", type=real(0, 0.1),
-                   help="every deployed void stays convex: det[y_prev, y_v, y_next] >= this at "
-                        "its vertices (unit sphere), so omega* stays inside the feasible range")
+    p.add_argument("--void-min", default="1e-3", type=real(0, 0.5),
+                   help="every deployed void stays convex: det[y_prev, y_v, y_next] >= this at its "
+                        "corners (unit sphere)")
+    p.add_argument("--range-margin", default="0.02", type=real(0, 0.999),
+                   help="keep the pattern deployable to cos(omega*) + this (at most half the "
+                        "start's own room), so that omega* is not at the end of its range")
     p.add_argument("--method", default="lm", choices=("lm", "trust-constr"),
                    help="solver: the Levenberg-Marquardt SQP (each step checked against the kinematic "
                         "deployment) or scipy's trust-constr")
@@ -63,6 +66,9 @@ def build_parser(prog="sqk shape"):
                    help="write the deployed shell as a Wavefront OBJ file")
     p.add_argument("--png", type=output_path, metavar="FILE",
                    help="write a PNG: the pattern and the shell with the target circle")
+    p.add_argument("--fold", type=output_path, metavar="FILE",
+                   help="write the deployed shell as a FOLD file (the origami community's "
+                        "JSON format; every hinge one vertex)")
     p.add_argument("--energy", type=output_path, metavar="FILE",
                    help="also compute the multispring energy path from -1 through omega* to "
                         "the end of the feasible range (bistability) and plot it (PNG)")
@@ -96,13 +102,18 @@ def _run(args):
     try:
         res = with_progress(tess.design_shape, args.omega_star, circle=args.circle,
                             min_spacing=args.min_spacing, maxiter=args.maxiter, tol=args.tol,
-                            method=args.method, void_min=args.void_min, progress=show)
+                            method=args.method, void_min=args.void_min,
+                            range_margin=args.range_margin, progress=show)
     except DesignError as exc:
         res = getattr(exc, "result", None)
         if res is None or not args.best:
             raise
         print(f"sqk shape: warning: {exc}".split("; the best design")[0], file=sys.stderr)
     extra = {}
+    if args.fold:
+        from numeric.exports.fold import write_fold
+
+        write_fold(res.configuration, args.fold)
     if args.energy:
         from numeric.exports.shape_plot import energy_figure
         from numeric.patterns.shape_checks import bistability

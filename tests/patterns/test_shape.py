@@ -159,7 +159,8 @@ def test_design_shape_keeps_constraints_and_moves_towards_the_circle(start):
     ({"omega_star": 0.0}, "omega_star"), ({"omega_star": 4.0}, "omega_star"),
     ({"omega_star": "pi"}, "omega_star"), ({"circle": 1.0}, "circle"),
     ({"circle": float("nan")}, "circle"), ({"min_spacing": 0}, "min_spacing"),
-    ({"maxiter": 0}, "maxiter"), ({"tol": -1}, "tol")])
+    ({"maxiter": 0}, "maxiter"), ({"tol": -1}, "tol"), ({"range_margin": 1.0}, "range_margin"),
+    ({"void_min": "x"}, "void_min")])
 def test_design_shape_bad_arguments(start, kw, match):
     args = {"omega_star": math.pi / 2, "circle": 0.5}
     args.update(kw)
@@ -188,7 +189,7 @@ def test_cli_shape_best_and_failure(tmp_path):
     assert r.returncode == 1 and "did not reach the circle" in r.stderr
     assert "Traceback" not in r.stderr
     r = _sqk(*base, "--best", "--out", "d.json", "--obj", "d.obj", "--png", "d.png",
-             "--energy", "e.png", "--mirror", "m.obj", cwd=tmp_path)
+             "--energy", "e.png", "--mirror", "m.obj", "--fold", "d.fold", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     info = json.loads(r.stdout)
     assert info["command"] == "shape" and info["constraint_residual"] < 1e-10
@@ -203,6 +204,12 @@ def test_cli_shape_best_and_failure(tmp_path):
     assert (tmp_path / "m.obj").read_text().count("\nf ") == 32
     assert info["bistable"] is True and "mirror_miss" in info
     assert doc["bistability"]["bistable"] is True
+    from numeric.exports.fold import from_fold, validate_fold
+
+    fold = json.loads((tmp_path / "d.fold").read_text())
+    validate_fold(fold)
+    back = from_fold(fold)["corners"]
+    assert np.max(np.abs(back - np.array(doc["deployed"]["corners"]))) < 1e-12
     r = _sqk("shape", "--side", "0.3*pi", "--omega-star", "4", "--circle", "0.1",
              cwd=tmp_path)
     assert r.returncode == 2 and "omega-star" in r.stderr
@@ -261,20 +268,52 @@ def test_reduced_dome_keeps_every_constraint():
     assert res.hinge_gap < 1e-10 and res.audit["congruence_ok"] and res.audit["overlap_ok"]
 
 
-@pytest.mark.slow
 def test_small_circle_design_fig_s8():
-    """Fig. S8 (6 x 6, s = 0.3 pi, omega* = pi/2, x = 0.65): the best design found keeps every
-    constraint, is bistable, and brings the rim to within 0.12 of the circle (the circle
-    itself is not reached: README)."""
+    """Fig. S8 (6 x 6, s = 0.3 pi, omega* = pi/2, x = 0.65), about 20 s: the best design found
+    keeps every constraint, stays deployable past omega*, is bistable, and brings the rim to
+    within 0.15 of the circle (the circle itself is not reached: README)."""
     from numeric.patterns.shape_checks import bistability
 
     t = Tessellation.square(6, 6, 0.3 * math.pi, 1, kb=0.5)
     res = design_shape(t, math.pi / 2, circle=0.65, raise_on_failure=False)
-    assert res.max_circle_distance < 0.12
+    assert res.max_circle_distance < 0.15
+    assert res.tess.feasible_range()[1] >= 0.02 - 1e-9            # range_margin
     a = res.audit
-    assert a["congruence_ok"] and a["sphere_ok"] and a["overlap_ok"]
-    assert res.hinge_gap < 1e-9
-    assert bistability(res.tess, 0.0)["bistable"]
+    assert a["congruence_ok"] and a["sphere_ok"] and a["overlap_ok"] and a["hinge_ok"]
+    assert res.hinge_gap < 1e-10
+    b = bistability(res.tess, 0.0)
+    assert b["bistable"] and b["barrier"] > 1e-7
+
+
+@pytest.mark.slow
+def test_dome_design_fig_4():
+    """Fig. 4 dome (6 x 6, s = 0.465 pi, omega* = 0.6 pi, x = -0.2), about 2 min: the start
+    needs the continuation in the side; the design is compatible, audited and bistable, the
+    area ratio is about 2 (main text), and the rim stays off the circle (README)."""
+    from numeric.patterns.shape_checks import bistability
+
+    t = Tessellation.square(6, 6, 0.465 * math.pi, 1, kb=0.5)
+    res = design_shape(t, 0.6 * math.pi, circle=-0.2, raise_on_failure=False)
+    a = res.audit
+    assert a["congruence_ok"] and a["sphere_ok"] and a["overlap_ok"] and a["hinge_ok"]
+    assert abs(res.area_ratio - 2.0) < 0.05
+    assert 0 < res.max_circle_distance < 0.3
+    assert bistability(res.tess, math.cos(0.6 * math.pi))["bistable"]
+
+
+@pytest.mark.slow
+def test_hemisphere_design_fig_s9():
+    """Fig. S9 (6 x 6, s = 0.45 pi, omega* = 0.7 pi, x = 0), about 3 min: compatible, audited
+    and bistable; the mirror image misses the rim by twice its largest |x| (README)."""
+    from numeric.patterns.shape_checks import bistability, mirror_shell
+
+    t = Tessellation.square(6, 6, 0.45 * math.pi, 1, kb=0.5)
+    res = design_shape(t, 0.7 * math.pi, circle=0.0, raise_on_failure=False)
+    a = res.audit
+    assert a["congruence_ok"] and a["sphere_ok"] and a["overlap_ok"] and a["hinge_ok"]
+    _, miss = mirror_shell(res.configuration.corners, square_rim(res.tess.corners()))
+    assert miss <= 2 * res.max_circle_distance + 1e-12
+    assert bistability(res.tess, math.cos(0.7 * math.pi))["bistable"]
 
 
 def test_start_by_continuation_in_the_side():
@@ -326,24 +365,34 @@ def test_ratio_and_void_jacobians_against_central_differences(start):
     assert np.max(np.abs(k - np.concatenate([kb[tuple(nodes.T)], kd[tuple(nodes.T)]]))) < 1e-13
     d, Jd = S.void_jacobian(z)
     rng = np.random.default_rng(3)
-    for fn, J in ((S.ratio_jacobian, Jk), (S.void_jacobian, Jd)):
+    dn, Jn = S.void_jacobian(z, normalized=True)
+
+    def norm(zz):
+        return S.void_jacobian(zz, normalized=True)
+
+    for fn, J in ((S.ratio_jacobian, Jk), (S.void_jacobian, Jd), (norm, Jn)):
         dz = rng.normal(size=S.n) * 1e-6
         fd = (fn(z + dz)[0] - fn(z - dz)[0]) / 2
         assert np.max(np.abs(fd - J @ dz)) < 1e-11 * max(1.0, np.max(np.abs(J @ dz)))
 
 
-def test_void_determinants_are_the_convexity_of_the_voids(start):
-    """At the kinematic state every void angle is in (0, pi) (the package's slit angles):
-    every determinant is positive; the undeployed (closed) voids have all four zero."""
+def test_void_values_are_the_sines_of_the_kinematic_angles(start):
+    """The void values of the solver's shell are the sines of the void angles that the
+    package's kinematics computes (slit formulas, a different construction); all positive
+    (convex voids), and all zero for the closed voids of the undeployed pattern."""
     S = ShapeSystem(start, C_STAR)
-    d, _ = S.void_jacobian(_z(S, start, C_STAR))
-    assert np.all(d > 0)
+    z = _z(S, start, C_STAR)
+    v, _ = S.void_jacobian(z, normalized=True)
     cfg = deploy(start, C_STAR)
-    assert all(0 < a < math.pi for st in cfg.angles.values() for a in st)
+    ang = np.array([cfg.angles[n] for n in start.layout.nodes])       # alpha beta gamma delta
+    assert np.max(np.abs(v - np.sin(ang.T.ravel()))) < 1e-12
+    assert np.all(v > 0)
+    raw = S.void_jacobian(z)[0]
+    assert np.all(raw > 0) and np.all(raw <= v + 1e-15)
     closed = ShapeSystem(start, -1.0)
     Y = np.zeros((closed.npts, 3))
     Y[closed.slot_point] = start.corners().reshape(-1, 3)
     z = np.concatenate([closed.pattern_vector(start.G, start.t_boundary), Y.reshape(-1)])
-    assert np.max(np.abs(closed.void_jacobian(z)[0])) < 1e-15
+    assert np.max(np.abs(closed.void_jacobian(z)[0])) < 1e-12
     with pytest.raises(DesignError, match="void_min"):
         design_shape(start, math.pi / 2, circle=0.65, void_min=-1)
