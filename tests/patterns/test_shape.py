@@ -396,3 +396,14 @@ def test_void_values_are_the_sines_of_the_kinematic_angles(start):
     assert np.max(np.abs(closed.void_jacobian(z)[0])) < 1e-12
     with pytest.raises(DesignError, match="void_min"):
         design_shape(start, math.pi / 2, circle=0.65, void_min=-1)
+
+
+def test_boundary_points_agree_with_the_pattern_solver(start):
+    """The system's 3D form of eq:supp-sp-BV (a point at arc fraction t of a side) against the
+    pattern solver's gnomonic one (numeric.patterns.solver.boundary_point)."""
+    S = ShapeSystem(start, C_STAR)
+    X = S.undeployed(_z(S, start, C_STAR))[0]
+    ref = start.points() * S.rk
+    B = [v for v, _, _ in start.layout.boundary]
+    assert np.max(np.abs(X[B] - ref[B])) < 1e-15
+    assert np.max(np.abs(X - ref)) < 1e-15
