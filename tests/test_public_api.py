@@ -78,6 +78,9 @@ def _call(name):
         "design": (lambda cos_omega_star: _tess().design(cos_omega_star),
                    dict(cos_omega_star=0.0)),
         "compatible_states": (lambda dps: _tess().compatible_states(dps=dps), dict(dps=None)),
+        "design_shape": (lambda omega_star, circle, maxiter: _tess().design_shape(
+            omega_star, circle=circle, maxiter=maxiter, raise_on_failure=False),
+            dict(omega_star=math.pi / 2, circle=0.5, maxiter=2)),
         "energy_path": (lambda cos_omegas, model, dps: _tess().energy_path(
             cos_omegas, model=model, dps=dps, progress=False),
             dict(cos_omegas=[-1.0, 0.0, 1.0], model="multispring", dps=None)),
@@ -95,7 +98,7 @@ def _call(name):
 NAMES = ["Slit", "Slit.gbar", "Slit.gbar_prime", "Slit.gbar_second", "Slit.angles", "Loop",
          "Loop.__call__", "Loop.derivative", "Loop.compatible_states", "Loop.domain",
          "mobius_loop", "single_spring_energy", "Tessellation.square", "deploy", "design",
-         "compatible_states", "energy_path", "gbar", "gbar_prime", "gbar_second",
+         "design_shape", "compatible_states", "energy_path", "gbar", "gbar_prime", "gbar_second",
          "loop_function", "sym_mobius_loop"]
 
 
@@ -125,7 +128,8 @@ def _valid(result, symbolic_ok, depth=0):
         return all(_valid(r, symbolic_ok, depth + 1) for r in result)
     if isinstance(result, dict):
         return all(_valid(r, symbolic_ok, depth + 1) for r in result.values())
-    for attr in ("residual", "max_residual", "energy", "objective", "constraint_residual"):
+    for attr in ("residual", "max_residual", "energy", "objective", "constraint_residual",
+                 "max_circle_distance"):
         if hasattr(result, attr) and not _valid(getattr(result, attr), False, depth + 1):
             return False
     return True
