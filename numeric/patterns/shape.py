@@ -83,7 +83,13 @@ class ShapeResult:
 def circle_distance(points, lam, K=1.0):
     """Largest 3D distance of ``points`` (n, 3) to the circle ``x = lam`` of the sphere of
     radius ``1/sqrt(K)`` centred at the origin."""
-    P = np.asarray(points, dtype=float).reshape(-1, 3)
+    from numeric.patterns.shape_audit import corners_arg
+
+    P = corners_arg(points, "points", (None, 3))
+    K = real_arg(K, "K", "(0, inf)")
+    lam = real_arg(lam, "lam", "[-1/sqrt(K), 1/sqrt(K)]")
+    if not K > 0:
+        raise ValueError(f"K must be > 0, got {K!r}")
     rho0 = math.sqrt(max(1.0 / K - lam * lam, 0.0))
     rho = np.hypot(P[:, 1], P[:, 2])
     return float(np.max(np.hypot(P[:, 0] - lam, rho - rho0)))
@@ -92,8 +98,13 @@ def circle_distance(points, lam, K=1.0):
 def panel_area(corners, K=1.0):
     """Total area of spherical quadrilaterals ``corners`` (P, 4, 3) on the sphere of radius
     ``1/sqrt(K)`` (each split into two triangles; Van Oosterom-Strackee excess)."""
+    from numeric.patterns.shape_audit import corners_arg
+
+    K = real_arg(K, "K", "(0, inf)")
+    if not K > 0:
+        raise ValueError(f"K must be > 0, got {K!r}")
     R = 1 / math.sqrt(K)
-    C = np.asarray(corners, dtype=float) / R
+    C = corners_arg(corners) / R
     total = 0.0
     for a, b, c in ((0, 1, 2), (0, 2, 3)):
         A, B, D = C[:, a], C[:, b], C[:, c]

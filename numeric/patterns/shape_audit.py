@@ -22,12 +22,30 @@ import math
 
 import numpy as np
 
-__all__ = ["audit", "square_rim", "penetration"]
+__all__ = ["audit", "square_rim", "penetration", "corners_arg"]
+
+
+def corners_arg(value, name="corners", shape=(None, 4, 3)):
+    """``value`` as a finite float array of the given shape (None: any length), else
+    ValueError naming ``name``."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        arr = None
+    ok = arr is not None and arr.ndim == len(shape) and all(
+        want is None or got == want for got, want in zip(arr.shape, shape)) and \
+        arr.size > 0 and bool(np.all(np.isfinite(arr)))
+    if not ok:
+        dims = ", ".join("n" if d is None else str(d) for d in shape)
+        raise ValueError(f"{name} must be a finite array of shape ({dims}), got "
+                         f"{type(value).__name__}"
+                         + (f" of shape {arr.shape}" if arr is not None else ""))
+    return arr
 
 
 def square_rim(rest, tol=1e-9):
     """Indices ``(panel, corner)`` of the undeployed corners on the square's boundary."""
-    C = rest.reshape(-1, 3)
+    C = corners_arg(rest, "rest").reshape(-1, 3)
     n = len(C)
     scale = float(np.max(np.linalg.norm(C, axis=1)))
     same = np.linalg.norm(C[:, None, :] - C[None, :, :], axis=2) < tol * scale
@@ -57,6 +75,7 @@ def square_rim(rest, tol=1e-9):
 def penetration(p, q):
     """Depth by which the convex spherical quadrilaterals ``p`` and ``q`` (4, 3) overlap
     (0.0 when they are disjoint or touch); central projection about their midpoint."""
+    p, q = corners_arg(p, "p", (4, 3)), corners_arg(q, "q", (4, 3))
     c = p.mean(axis=0) + q.mean(axis=0)
     c /= np.linalg.norm(c)
     e1 = np.cross(c, [1.0, 0.0, 0.0] if abs(c[0]) < 0.9 else [0.0, 1.0, 0.0])
@@ -92,8 +111,13 @@ def audit(rest, deployed, hinges, K, lam, tol=1e-10, circle_tol=1e-8, overlap_to
     Returns a dict of the measured figures (``congruence``, ``hinge_gap``, ``hinge_rest``,
     ``sphere``, ``circle``, ``overlap`` and the panel pair of the deepest overlap) and their
     verdicts ``*_ok`` and ``passed`` (all of them)."""
-    rest = np.asarray(rest, dtype=float)
-    Y = np.asarray(deployed, dtype=float)
+    rest = corners_arg(rest, "rest")
+    Y = corners_arg(deployed, "deployed")
+    if Y.shape != rest.shape:
+        raise ValueError(f"deployed must have the shape of rest {rest.shape}, got {Y.shape}")
+    K = float(K)
+    if not (math.isfinite(K) and K > 0):
+        raise ValueError(f"K must be a finite number > 0, got {K!r}")
     cong = 0.0
     for i, j in itertools.combinations(range(4), 2):
         d0 = np.linalg.norm(rest[:, i] - rest[:, j], axis=1)

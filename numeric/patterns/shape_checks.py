@@ -24,12 +24,18 @@ def bistability(tess, cos_omega_star, before=16, after=10, zero_tol=1e-12, progr
     -1 and at cos(omega*)), ``barrier`` (the largest energy between them), ``min_between``
     (the smallest energy strictly between them), ``bistable`` (both zero to ``zero_tol``
     times the barrier and every state in between positive)."""
-    c = float(cos_omega_star)
+    from numeric.patterns.inputs import int_option, pattern_arg, real_arg, real_option
+
+    pattern_arg(tess)
+    c = real_arg(cos_omega_star, "cos_omega_star", "(-1, 1)")
     if not -1 < c < 1:
         raise ValueError(f"cos_omega_star must lie in (-1, 1), got {c!r}")
+    before = int_option(before, "before", 1, 1000)
+    after = int_option(after, "after", 0, 1000)
+    zero_tol = real_option(zero_tol, "zero_tol", 0.0, 1.0, open_lo=False)
     _, top = tess.feasible_range()
     xs = list(np.linspace(-1.0, c, before + 1))
-    if top > c:
+    if top > c and after > 0:
         xs += list(np.linspace(c, top, after + 1))[1:]
     recs = tess.energy_path(xs, progress=progress)
     E = np.array([float(r.energy) for r in recs])
@@ -49,7 +55,9 @@ def mirror_shell(corners, rim):
     corner)`` of its rim corners.  Returns ``(mirrored, miss)``: the mirrored corners (each
     panel listed in reverse so it stays counter-clockwise seen from outside) and the largest
     distance between a rim corner and its image (zero when the rim lies in ``x = 0``)."""
-    C = np.asarray(corners, dtype=float)
+    from numeric.patterns.shape_audit import corners_arg
+
+    C = corners_arg(corners)
     m = C.copy()
     m[..., 0] *= -1
     m = m[:, ::-1, :]

@@ -407,3 +407,30 @@ def test_boundary_points_agree_with_the_pattern_solver(start):
     B = [v for v, _, _ in start.layout.boundary]
     assert np.max(np.abs(X[B] - ref[B])) < 1e-15
     assert np.max(np.abs(X - ref)) < 1e-15
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: circle_distance("x", 0.1), "points"),
+    (lambda: circle_distance(np.zeros((2, 3)), 0.1, K=-1), "K"),
+    (lambda: audit(np.zeros((2, 4, 3)), np.zeros((3, 4, 3)), [], 1.0, 0.0), "deployed"),
+    (lambda: audit([[1]], [[1]], [], 1.0, 0.0), "rest"),
+    (lambda: penetration(np.zeros((3, 3)), np.zeros((4, 3))), "p must"),
+    (lambda: square_rim(np.full((1, 4, 3), np.nan)), "rest"),
+])
+def test_helpers_reject_bad_input(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
+
+
+def test_checks_reject_bad_input(start):
+    from numeric.patterns.shape_checks import bistability, mirror_shell
+
+    for kw, match in (({"cos_omega_star": 1.0}, "cos_omega_star"), ({"before": 0}, "before"),
+                      ({"after": -1}, "after"), ({"zero_tol": "x"}, "zero_tol")):
+        args = {"cos_omega_star": 0.0, **kw}
+        with pytest.raises(ValueError, match=match):
+            bistability(start, args.pop("cos_omega_star"), **args)
+    with pytest.raises(ValueError, match="tess"):
+        bistability("a pattern", 0.0)
+    with pytest.raises(ValueError, match="corners"):
+        mirror_shell("abc", [])
