@@ -188,3 +188,20 @@ def test_commands_dispatch_down_the_layers():
     for name, (module, _help) in COMMANDS.items():
         assert module in MODULES, f"sqk {name}: no module {module}"
         assert _rank(module) <= rank, f"sqk {name}: {module} is above the tools layer"
+
+
+def test_repository_top_level_holds_only_the_layout():
+    """The design card's top level: no stray files (e.g. outputs of a test run) committed
+    beside the package folders."""
+    import shutil
+    import subprocess
+
+    root = Path(__file__).resolve().parents[1]
+    if shutil.which("git") is None or not (root / ".git").exists():
+        pytest.skip("not a git checkout")
+    names = subprocess.run(["git", "ls-files"], cwd=root, capture_output=True, text=True,
+                           check=True).stdout.splitlines()
+    top = {n.split("/")[0] for n in names}
+    allowed = {".ci", ".gitignore", "ERRATA.md", "README.md", "pyproject.toml", "numeric",
+               "sqk_symbolic", "proofs", "tests"}
+    assert top <= allowed, sorted(top - allowed)
