@@ -21,7 +21,8 @@ from numeric.patterns.inputs import dps_arg, pattern_arg
 from numeric.patterns.overlap import InadmissibleError, deepest_overlap
 from numeric.patterns.propagation import cos_input, propagate
 
-__all__ = ["Configuration", "deploy", "feasible_top", "range_text", "InadmissibleError"]
+__all__ = ["Configuration", "deploy", "feasible_top", "feasible_end", "range_text",
+           "InadmissibleError"]
 
 
 # ----------------------------------------------------------------------------------------
@@ -43,18 +44,23 @@ def feasible_top(tess, tol=1e-15):
         except ValueError:
             return False
 
-    if ok(1.0):
-        top = 1.0
-    else:
-        lo, hi = -1.0, 1.0
-        while hi - lo > tol:
-            mid = 0.5 * (lo + hi)
-            if mid <= lo or mid >= hi:      # adjacent floats: nothing left to bisect
-                break
-            lo, hi = (mid, hi) if ok(mid) else (lo, mid)
-        top = lo
+    top = feasible_end(ok, tol)
     cache[tol] = top
     return top
+
+
+def feasible_end(ok, tol):
+    """The largest x in [-1, 1] with ``ok(x)`` for a predicate true on ``[-1, c]`` and false
+    beyond: 1.0 when ``ok(1.0)``, else bisection to ``tol`` (or to adjacent floats)."""
+    if ok(1.0):
+        return 1.0
+    lo, hi = -1.0, 1.0
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:      # adjacent floats: nothing left to bisect
+            break
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo
 
 
 def range_text(tess):

@@ -10,7 +10,7 @@ from numeric.input.precision import result, to_ctx, working
 from numeric.patterns.errors import (DeploymentDomainError, FloppyTessellationError,
                                      IncompatibleCountError)
 from numeric.patterns.inputs import dps_arg, int_option, pattern_arg, real_option
-from numeric.patterns.placement import deploy, feasible_top
+from numeric.patterns.placement import deploy, feasible_end, feasible_top
 from numeric.patterns.propagation import _mpf, loop_mismatch, loop_of, loop_slits
 from numeric.slits.loop import FloppyLoopError
 
@@ -45,18 +45,8 @@ def feasible_interval(tess, tol=1e-15, full=True):
     if tol in cache:
         return cache[tol] if full else cache[tol][0]
 
-    def top(ok):
-        if ok(1.0):
-            return 1.0
-        lo, hi = -1.0, 1.0
-        while hi - lo > tol:
-            mid = 0.5 * (lo + hi)
-            if mid <= lo or mid >= hi:      # adjacent floats: nothing left to bisect
-                break
-            lo, hi = (mid, hi) if ok(mid) else (lo, mid)
-        return lo
-
-    c_loop = top(lambda x: _chain_feasible(tess, x)) if tess.M >= 3 and tess.N >= 3 else 1.0
+    c_loop = feasible_end(lambda x: _chain_feasible(tess, x), tol) \
+        if tess.M >= 3 and tess.N >= 3 else 1.0
     if not full:
         return c_loop
 

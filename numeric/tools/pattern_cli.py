@@ -19,7 +19,7 @@ from numeric.exports.stl import add_stl_options, write_from_args
 from numeric.tools.args import (CommandError, Parser, add_quiet, dps, guard, integer,
                                 output_path, real, real_list, with_progress)
 
-__all__ = ["main", "build_parser", "ratios", "COMMANDS"]
+__all__ = ["main", "build_parser", "ratios", "COMMANDS", "add_pattern_arguments"]
 
 _COMMON = ("Numbers use the safe grammar (pi/3, 1/sqrt(2), 2**-3); negative numbers need the "
            "= form (--cos-omega=-1/2). --kb/--kd take one number or a comma list of "
@@ -49,14 +49,11 @@ COMMANDS = {
 }
 
 
-def build_parser(cmd, prog=None):
-    """The argument parser of ``sqk CMD`` (CMD one of :data:`COMMANDS`)."""
-    description, examples = COMMANDS[cmd]
-    p = Parser(prog or f"sqk {cmd}", f"{description}\n\n{_COMMON}", examples)
-    lo = 3 if cmd == "design" else 2
-    why = "designing needs a 3 x 3 loop" if cmd == "design" else "2 is a strip"
+def add_pattern_arguments(p, lo=2, why="M*N <= 250000"):
+    """The options that define a square pattern: --M, --N (``lo`` to 500), --side, --K, --kb,
+    --kd (shared by pattern, deploy, design and view)."""
     p.add_argument("--M", required=True, type=integer(lo, 500),
-                   help=f"columns of panels, {lo} to 500 ({why}; M*N <= 250000)")
+                   help=f"columns of panels, {lo} to 500 ({why})")
     p.add_argument("--N", required=True, type=integer(lo, 500),
                    help=f"rows of panels, {lo} to 500")
     p.add_argument("--side", required=True, type=real(0, None, lo_open=True),
@@ -66,6 +63,15 @@ def build_parser(cmd, prog=None):
                    help="cut ratio(s) k^b in (0, 1): one number or (M-1)(N-1) comma-separated")
     p.add_argument("--kd", default=None, type=real_list(0, 1, True, True),
                    help="cut ratio(s) k^d in (0, 1), like --kb (default: the values of --kb)")
+
+
+def build_parser(cmd, prog=None):
+    """The argument parser of ``sqk CMD`` (CMD one of :data:`COMMANDS`)."""
+    description, examples = COMMANDS[cmd]
+    p = Parser(prog or f"sqk {cmd}", f"{description}\n\n{_COMMON}", examples)
+    lo = 3 if cmd == "design" else 2
+    why = "designing needs a 3 x 3 loop" if cmd == "design" else "2 is a strip"
+    add_pattern_arguments(p, lo, f"{why}; M*N <= 250000")
     p.add_argument("--dps", default=None, type=dps,
                    help="polish the pattern to this many digits, 1 to 100000 "
                         "(default: float64 only)")

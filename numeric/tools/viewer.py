@@ -39,7 +39,8 @@ from numeric.patterns.states import feasible_interval
 from numeric.patterns.viewer import (CURVE_POINTS, DEFAULT_STEPS, MAX_PANEL_FRAMES, MAX_PANELS,
                                      MAX_STEPS, OPEN_GAP, figure, frame_values, write_html)
 from numeric.tools.args import (CommandError, Parser, add_quiet, guard, integer,
-                                output_path, real, real_list, with_progress)
+                                output_path, with_progress)
+from numeric.tools.pattern_cli import add_pattern_arguments
 
 __all__ = ["figure", "write_html", "frame_values", "find_browser", "screenshot", "main",
            "build_parser", "DEFAULT_STEPS",
@@ -116,16 +117,7 @@ def build_parser(prog="sqk view"):
     p = Parser(prog, _DESCRIPTION, (
         "sqk view --M 5 --N 5 --side pi/3 --kb 0.4 --out deploy.html",
         "sqk view --M 3 --N 3 --side pi/3 --kb 0.4 --steps 41 --out loop.html"))
-    p.add_argument("--M", required=True, type=integer(2, 500),
-                   help=f"columns of panels, 2 to 500 (M*N <= {MAX_PANELS})")
-    p.add_argument("--N", required=True, type=integer(2, 500), help="rows of panels, 2 to 500")
-    p.add_argument("--side", required=True, type=real(0, None, lo_open=True),
-                   help="side length of the square, > 0 with side*sqrt(K) < pi/2, e.g. pi/3")
-    p.add_argument("--K", default="1", type=real(0, 1e12), help="Gaussian curvature, >= 0")
-    p.add_argument("--kb", default="0.5", type=real_list(0, 1, True, True),
-                   help="cut ratio(s) k^b in (0, 1): one number or (M-1)(N-1) comma-separated")
-    p.add_argument("--kd", default=None, type=real_list(0, 1, True, True),
-                   help="cut ratio(s) k^d in (0, 1), like --kb (default: the values of --kb)")
+    add_pattern_arguments(p, 2, f"M*N <= {MAX_PANELS}")
     p.add_argument("--steps", default=str(DEFAULT_STEPS), type=integer(2, MAX_STEPS),
                    help=f"slider positions, 2 to {MAX_STEPS}")
     p.add_argument("--no-energy", dest="energy", action="store_false",
