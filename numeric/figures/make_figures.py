@@ -5,7 +5,10 @@
 * ``pattern_5x5.png``, ``deploy_5x5_cos0.png`` -- a 5x5 pattern and its relaxed deployment;
 * ``energy_fig3a.png`` -- multispring energy of 5x5 shells for K = 1, 0.7, 0.4, 0 (Fig. 3(a));
 * ``combined_3x3.png`` -- the 3x3 pattern designed compatible at cos(omega*) = 0: pattern,
-  shell deployed at cos(omega) = 0 and loop function side by side (Fig. 2(b)-(d)).
+  shell deployed at cos(omega) = 0 and loop function side by side (Fig. 2(b)-(d));
+* ``hysteresis_12x12.png`` -- the multispring energy of the 12x12 shell (side pi/3, K = 1,
+  k = 0.4) swept from cos(omega) = -1 to -0.2 and back, with the panel overlap depth
+  (:func:`numeric.patterns.energy_hysteresis.hysteresis`).
 
 Shells are drawn with equal axes, seen from outside along their mean outward normal, the
 sphere faint behind them and open hinges in red (:func:`numeric.exports.export.draw_shell`).
@@ -25,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["main", "loop_figure", "combined_3x3", "FIGURES", "HERE"]
+__all__ = ["main", "loop_figure", "combined_3x3", "hysteresis_12x12", "FIGURES", "HERE"]
 
 HERE = Path(__file__).resolve().parent
 
@@ -36,6 +39,7 @@ FIGURES = {
     "deploy": "deploy_5x5_cos0.png",
     "energy": "energy_fig3a.png",
     "combined": "combined_3x3.png",
+    "hysteresis": "hysteresis_12x12.png",
 }
 
 #: the shape designs (SM Sec. VII), made only when named with --only (minutes each):
@@ -113,6 +117,22 @@ def shape_design_figure(name, path):
     return path
 
 
+def hysteresis_12x12(path=HERE / FIGURES["hysteresis"]):
+    """The 12x12 shell's energy swept up to cos(omega) = -0.2 and back (41 grid values)."""
+    import math
+
+    from numeric.exports.energy_plot import hysteresis_figure
+    from numeric.patterns.energy_hysteresis import hysteresis
+    from numeric.patterns.pattern import Tessellation
+
+    tess = Tessellation.square(12, 12, math.pi / 3, 1, kb=0.4)
+    sweep = hysteresis(tess, list(np.linspace(-1, -0.2, 41)))
+    lo, hi = sweep.loop()
+    hysteresis_figure(sweep, str(path), title=f"12 x 12 shell (side pi/3, K = 1, k = 0.4): "
+                                              f"hysteresis loop {lo:.3f} .. {hi:.3f}")
+    return path
+
+
 def _make(name, out):
     from numeric.tools import energy_cli, pattern_cli
 
@@ -125,6 +145,9 @@ def _make(name, out):
         return 0
     if name == "combined":
         combined_3x3(path)
+        return 0
+    if name == "hysteresis":
+        hysteresis_12x12(path)
         return 0
     if name == "pattern":
         return pattern_cli.main(["pattern", "--M", "5", "--N", "5", "--side", "pi/3", "--kb",

@@ -149,6 +149,8 @@ class SpringModel:
     kinematic = _part_attr("follower", "kinematic", "cos_omega -> corners, or None.", True)
     first_step = _part_attr("follower", "first_step", "Opening (rad) of the first step.", True)
     jumps = _part_attr("follower", "jumps", "cos(omega) where the path jumped branches.")
+    jump_log = _part_attr("follower", "jump_log", "Per jump: where, the softest eigenvalues, "
+                         "the candidate minima (energy, overlap) and the one chosen.")
 
     # -- the parts' methods ---------------------------------------------------------------
     def normal(self, Y):
@@ -351,6 +353,7 @@ def energy_path(tess, cos_omegas, model="multispring", dps=None, polish=None, pr
 def _multispring_path(m, cos_list, exact_list, targets, dps, polish, update, bar,
                       configurations, spectrum, admissible, tess):
     out = []
+    seen = 0
     ids = m.meta.get("panel_ids") or [[p, 0] for p in range(m.P)]
     for idx, (c, (tgt, Y, lam, info)) in enumerate(zip(cos_list, m.follow(targets,
                                                                           progress=update))):
@@ -369,6 +372,10 @@ def _multispring_path(m, cos_list, exact_list, targets, dps, polish, update, bar
         conf = EnergyConfiguration(m, Y.copy(), c, E, res, Ymp=Ymp, dps=dps) \
             if configurations else None
         extra = {}
+        log = m.follower.jump_log
+        if len(log) > seen:           # jumps since the previous record, with the choice
+            extra["jumps"] = log[seen:]
+            seen = len(log)
         if spectrum:      # float64, at the float state (lam_f: its multiplier)
             extra["spectrum"] = _spectrum(m, tgt, spectrum, Y, lam_f, False)
             extra["spectrum_constrained"] = _spectrum(m, tgt, spectrum, Y, lam_f, True)

@@ -13,7 +13,9 @@ sphere of radius ``R = 1/sqrt(K)`` centred at the origin; the fixed plane normal
 the manifold ``cos(pi - theta) = -C/sqrt(S^2 + C^2)`` is the SM's ``eta``.  Unlike ``eta``,
 ``theta`` has a non-vanishing gradient at the compact states ``cos(omega) = -1, 1``.
 ``sigma = +-1`` is the side towards which the apex moves when the slit opens: the side of the
-two panels hinged at the apex.
+two panels hinged at the apex.  The sign is kept on purpose: under the unsigned ``eta`` alone,
+states whose apex slit opens the other way (the panels folded through each other) satisfy the
+constraint too, and they are not physical.
 
 ``S`` and ``C`` are written in ``q = (n, v1, v3)`` (small differences and a unit vector, not
 the raw coordinates of size ``1/sqrt(K)``), so nothing cancels as ``K -> 0``.

@@ -22,6 +22,8 @@ import math
 
 import numpy as np
 
+from numeric.patterns.overlap import deepest_overlap
+
 __all__ = ["ConvergenceError", "PathFollower"]
 
 
@@ -48,6 +50,13 @@ class PathFollower:
         self.first_step = 0.1
         #: cos(omega) where the followed branch lost stability and the solver jumped
         self.jumps = []
+        #: one dict per jump: where, the softest eigenvalues, the candidates, the choice
+        self.jump_log = []
+        #: opening (rad) beyond the last stable state at which an escape looks for minima
+        self.escape_step = 0.02
+        #: pushes tried by an escape, in order, until an admissible minimum is found:
+        #: (mode index from the softest, amplitude in units of the shortest rest length)
+        self.escape_pushes = ((0, 0.1),)
 
     # -- starting points from deployed corners -------------------------------------------
     def vertices_from_corners(self, corners):
@@ -107,38 +116,94 @@ class PathFollower:
         Yk = self.kinematic_start(theta)
         if Yk is None:
             return None
-        Yn, ln, inf = self.solver.newton(Yk, 0.0, theta, maxit=60)
+        Yn, ln, inf = self.solver.newton(Yk, 0.0, theta, maxit=200)
         return (Yn, ln, inf, theta) if inf["converged"] else None
 
-    def _escape(self, Y, lam, state, cur, tgt, step=0.02):
+    def _escape(self, Y, lam, state, cur, tgt, direction=1.0):
         """Leave a branch that lost stability (fold or symmetry-breaking bifurcation).
 
-        The softest mode of the constrained Hessian is found; the state is pushed along it
+        The softest mode of the constrained Hessian at the last stable state is found
+        (sparse shift-invert, :meth:`KKTSolver.soft_modes`); the state is pushed along it
         (both signs) and energy-descent Newton steps find a minimum at a slightly larger
-        opening.  Returns the lower of the two minima, or None.
+        opening (``escape_step``; ``direction=-1``: a smaller one, for a sweep back towards
+        the undeployed state).  Branch preference: of the minima found, the admissible
+        ones (no two panels interpenetrating, :func:`numeric.patterns.overlap.deepest_overlap`)
+        are preferred, and among them the lowest energy.  The choice is recorded in
+        ``jump_log`` (cos(omega) of the last stable state, its two softest eigenvalues, each
+        candidate's energy and overlap, the index chosen).  Returns the chosen
+        ``(Y, lam, info, theta)`` or None.
         """
         solver, net = self.solver, self.solver.network
-        free = state["free"]
-        H = state["H"].toarray()[np.ix_(free, free)]
-        a = state["a"][free]
-        a = a / np.linalg.norm(a)
-        Pa = np.eye(len(a)) - np.outer(a, a)
-        Hs = 0.5 * (H + H.T)
-        big = 10.0 * (np.abs(Hs).sum(axis=1).max() + 1.0)   # pushes the a-direction to the top
-        w, U = np.linalg.eigh(Pa @ Hs @ Pa + big * np.outer(a, a))
-        v = np.zeros(2 * net.V)
-        v[free] = U[:, 0]
-        nxt = min(tgt, cur + step)
-        best = None
-        amp = 0.1 * float(np.min(net.l0))
-        for sgn in (1.0, -1.0):
-            Yp = solver.retract(Y, state["D"], sgn * amp * v / np.max(np.abs(v)))
-            Yn, ln, inf = solver.newton(Yp, lam, nxt, maxit=300, descent=True)
-            if inf["converged"]:
-                E = net.energy(Yn)
-                if best is None or E < best[0]:
-                    best = (E, (Yn, ln, inf, nxt))
-        return None if best is None else best[1]
+        k = max(2, 1 + max(mode for mode, _ in self.escape_pushes))
+        mu, V = solver.soft_modes(state, k=k)
+        nxt = min(tgt, cur + self.escape_step) if direction > 0 else \
+            max(tgt, cur - self.escape_step)
+        found = []
+        scale = float(np.min(net.l0))
+        for mode, amp in self.escape_pushes:
+            if found and any(not f[0] for f in found):
+                break                       # an admissible minimum is in hand
+            v = V[:, mode]
+            for sgn in (1.0, -1.0):
+                Yp = solver.retract(Y, state["D"], sgn * amp * scale * v / np.max(np.abs(v)))
+                Yn, ln, inf = solver.newton(Yp, lam, nxt, maxit=300, descent=True)
+                if inf["converged"]:
+                    depth = deepest_overlap(Yn[net.corner_vertex], net.K)[0]
+                    found.append((depth > 0, float(net.energy(Yn)), depth,
+                                  (Yn, ln, inf, nxt), (mode, sgn * amp)))
+        if not found:
+            return None
+        pick = min(range(len(found)), key=lambda i: found[i][:2])
+        self.jump_log.append(dict(
+            cos_omega=-math.cos(cur), to_cos_omega=-math.cos(nxt),
+            soft_eigenvalues=[float(x) for x in mu[:2]],
+            candidates=[dict(energy=e, overlap=float(d), mode=p[0], push=p[1])
+                        for _, e, d, _, p in found],
+            chosen=pick))
+        return found[pick][3]
+
+    def _predict(self, Y, lam, T, dls, dth, cur, prev):
+        """Predicted ``(Y, lam)`` a step ``dth`` on: the tangent ``(T, dls)`` (``T`` in 3D,
+        (V, 3)), plus with factorisation reuse the second-order term from the previous
+        step's tangent ``prev = (theta, T, dls)`` (a finite difference of the tangents),
+        projected back onto the sphere."""
+        net = self.solver.network
+        Z = Y + dth * T
+        lp = lam + dls * dth
+        if prev is not None and self.solver.reuse and cur > prev[0]:
+            w = 0.5 * dth * dth / (cur - prev[0])
+            Z = Z + w * (T - prev[1])
+            lp = lp + w * (dls - prev[2])
+        if net.K > 0:
+            Z = Z * (1.0 / net.sK / np.linalg.norm(Z, axis=1))[:, None]
+        return Z, lp
+
+    def correct(self, Yp, lp, theta, state, small=False):
+        """The corrector of one continuation step from the predicted ``(Yp, lp)`` at opening
+        ``theta``; ``info["converged"]`` is False when the step must be shortened.  With
+        factorisation reuse (``solver.reuse``) it starts from the tangent's factorisation
+        and may make up to 3 new ones in 12 iterations (1 for a ``small`` step, whose
+        predictor is close: near a fold, where steps are halved until the branch ends, a
+        failure is then cheap); without, Newton must converge within
+        6 iterations (a close predictor: the same branch)."""
+        solver = self.solver
+        if solver.reuse:
+            return solver.newton(Yp, lp, theta, maxit=12, lu=state.get("lu"),
+                                 max_factorizations=1 if small else 3)
+        Yn, ln, inf = solver.newton(Yp, lp, theta, maxit=8)
+        if inf["iterations"] > 6:
+            inf = dict(inf, converged=False)
+        return Yn, ln, inf
+
+    def growth(self, info):
+        """Factor for the next step after an accepted one: 2 after an easy correction (at
+        most two new factorisations and 5 iterations with reuse; 3 Newton iterations
+        without), else 1."""
+        if self.solver.reuse:
+            easy = info["factorizations"] <= 2 and info["iterations"] <= 5
+        else:
+            easy = info["iterations"] <= 3
+        return 2.0 if easy else 1.0
 
     def follow(self, targets, max_halvings=30, progress=None):
         """Continuation from the undeployed state through the theta targets (ascending).
@@ -158,11 +223,12 @@ class PathFollower:
         lam = 0.0
         cur = 0.0
         self.jumps = []
+        self.jump_log = []
         Y, lam, info = solver.newton(Y, lam, cur)
         if not info["converged"]:
             raise ConvergenceError("Newton failed at the undeployed state")
         state = info["state"]
-        h = None
+        h = prev = None
         for tgt in targets:
             if tgt < cur - 1e-15:
                 raise ValueError("cos(omega) values must be increasing from -1")
@@ -171,7 +237,9 @@ class PathFollower:
                     h = 0.3          # first step off the degenerate compact state (radians)
                 h = min(h, tgt - cur)
                 accepted = None
+                halvings = 0
                 if cur == 0.0:
+                    prev = None
                     # small first step: the relaxed deployment is close to the branch only
                     # near the compact state (its hinge gaps grow with the opening)
                     accepted = self._from_kinematic(min(tgt, self.first_step))
@@ -180,21 +248,25 @@ class PathFollower:
                         dts, dls = solver.tangent(state)
                     except RuntimeError:      # singular KKT matrix: no first-order predictor
                         dts, dls = np.zeros(2 * solver.network.V), 0.0
-                    for _ in range(max_halvings):
+                    T = np.einsum("va,vak->vk", dts.reshape(-1, 2), state["D"])
+                    for halvings in range(max_halvings):
                         nxt = cur + h if tgt - (cur + h) > 1e-12 else tgt
-                        Yp = solver.retract(Y, state["D"], dts * (nxt - cur))
-                        lp = lam + dls * (nxt - cur)
-                        Yn, ln, inf = solver.newton(Yp, lp, nxt, maxit=8)
-                        if inf["converged"] and inf["iterations"] <= 6:
+                        Yp, lp = self._predict(Y, lam, T, dls, nxt - cur, cur, prev)
+                        Yn, ln, inf = self.correct(Yp, lp, nxt, state, small=h < 1e-3)
+                        if inf["converged"]:
                             accepted = (Yn, ln, inf, nxt)
                             break
                         h *= 0.5
                         if h < 1e-7:
                             break
+                    if accepted is not None:
+                        prev = (cur, T, dls)
                 if accepted is None:
+                    prev = None
                     accepted = self._escape(Y, lam, state, cur, tgt)
                     if accepted is not None:
                         self.jumps.append(-math.cos(cur))
+                        h = max(h, self.escape_step / 2)   # a new branch: steps regrow
                 if accepted is None:
                     accepted = self._from_kinematic(tgt)
                 if accepted is None:
@@ -202,8 +274,8 @@ class PathFollower:
                                            f"(cos(omega) = {-math.cos(cur):.6g})")
                 Y, lam, info, cur = accepted
                 state = info["state"]
-                if info["iterations"] <= 3:
-                    h *= 2.0
+                if halvings == 0 or not solver.reuse:   # after a refused step: hold h
+                    h *= self.growth(info)
                 if progress is not None:
                     progress(cur)
             yield tgt, Y, lam, info

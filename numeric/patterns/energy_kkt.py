@@ -12,8 +12,18 @@ Riemannian Newton / SQP: each iteration works in tangent coordinates of the curr
 analytic Hessian of the Lagrangian ``E + lam (theta - target)``, solves the KKT system with a
 sparse LU factorisation and retracts onto the sphere by normalisation.  A full step that does
 not decrease the l1 merit function is Levenberg-Marquardt damped.
+
+Cost.  The sparsity pattern of the KKT matrix is fixed along a path, so it is computed once
+(:meth:`KKTSolver.pattern`) and each assembly scatters new values into it.  A factorisation
+is reused while it still contracts the residual like Newton's (chord steps): the tangent's
+factorisation serves the first corrector steps of the next opening, and a new one is made only
+when a reused step is refused.  The softest modes of the constrained Hessian (to leave a
+branch at a fold) come from the same factorisation by shift-invert Lanczos
+(:meth:`KKTSolver.soft_modes`), not from a dense eigensolver.
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import scipy.sparse as sp
@@ -21,7 +31,10 @@ import scipy.sparse.linalg as spla
 
 from numeric.patterns.energy_constraint import wrap_angle
 
-__all__ = ["KKTSolver"]
+__all__ = ["KKTSolver", "REUSE_MIN_UNKNOWNS"]
+
+#: chart unknowns (2 per vertex) from which factorisations are reused by default
+REUSE_MIN_UNKNOWNS = 200
 
 
 class KKTSolver:
@@ -35,6 +48,11 @@ class KKTSolver:
         self.network = network
         self.constraint = constraint
         self._pat = None
+        #: largest residual ratio of an accepted chord step (reused factorisation)
+        self.chord_rate = 0.2
+        #: reuse factorisations (chord steps); off for small networks, where a factorisation
+        #: costs less than the extra assembly a refused chord step wastes
+        self.reuse = 2 * network.V >= REUSE_MIN_UNKNOWNS
 
     def pattern(self):
         """Fixed sparsity pattern of the KKT matrix (built once): COO -> CSC data map and the
@@ -156,15 +174,33 @@ class KKTSolver:
         return out
 
     # -- Newton corrector ----------------------------------------------------------------
-    def newton(self, Y, lam, target, maxit=12, gtol=None, ctol=None, descent=False):
+    @staticmethod
+    def factor(A):
+        """Sparse LU factorisation of a KKT matrix (SuperLU, minimum-degree ordering of
+        A^T + A: the KKT matrix is symmetric)."""
+        return spla.splu(A, permc_spec="MMD_AT_PLUS_A")
+
+    def newton(self, Y, lam, target, maxit=12, gtol=None, ctol=None, descent=False, lu=None,
+               max_factorizations=None):
         """Solve the KKT conditions at fixed theta = target; returns (Y, lam, info).
 
         Newton/SQP steps on the KKT system, globalised by Levenberg-Marquardt damping
         (``H + mu I`` on the free coordinates) when a full step increases the l1 merit
         function ``E + rho |theta - target|`` without reducing the first-order residual.
-        ``descent=True`` accepts only merit decreases (used to leave an unstable branch).
-        ``info``: iterations, stationarity (max norm of the chart gradient), converged,
-        residual ``|theta - target|`` and state (the :meth:`kkt` dict at the solution).
+        ``descent=True`` accepts only merit decreases (used to leave an unstable branch) and
+        refactorises at every step.
+
+        Factorisations are reused (chord steps): after a step is accepted, the next one is
+        first tried with the factorisation already in hand (``lu``: one of an earlier KKT
+        matrix, e.g. the tangent's), kept when it reduces the residual by ``chord_rate``
+        (0.2) or, while damped, the merit function; otherwise the matrix is assembled and
+        factorised afresh.  The pattern of the matrix is fixed (:meth:`pattern`), so
+        an assembly is a scatter of the new values.  ``max_factorizations``: give up after
+        that many (None: no limit).
+
+        ``info``: iterations, factorizations, stationarity (max norm of the chart gradient),
+        converged, residual ``|theta - target|`` and state (the :meth:`kkt` dict at the
+        solution, with its matrix).
         """
         net = self.network
         step_cap = 0.25 * float(np.min(net.l0))
@@ -177,57 +213,122 @@ class KKTSolver:
         mu = 0.0
         free = self.pattern()["free"]
         Ifree = sp.diags(np.concatenate([free.astype(float), [0.0]])).tocsc()
-        s = self.kkt(Y, lam, target)
+        if not self.reuse:
+            lu = None
+        s = self.kkt(Y, lam, target, need_matrix=lu is None)
         res = float(np.max(np.abs(s["g"])))
+        nfac = 0
+
+        def trial(sol, s, res):
+            dt, dlam = sol[:-1], sol[-1]
+            big = float(np.max(np.abs(dt)))
+            if big > step_cap:
+                dt = dt * (step_cap / big)
+                dlam = dlam * (step_cap / big)
+            Yn = self.retract(Y, s["D"], dt)
+            ln = lam + dlam
+            sn = self.kkt(Yn, ln, target, need_matrix=False)
+            resn = float(np.max(np.abs(sn["g"])))
+            rho = 2 * max(abs(lam), abs(ln)) + 1e-12
+            phi0 = E0 + rho * abs(s["r"])
+            phin = net.energy(Yn) + rho * abs(sn["r"])
+            ok_res = resn < 0.5 * res and (not descent or res < 1e-9)
+            ok = ok_res or phin <= phi0 + 1e-15 * (1 + abs(phi0))
+            return ok, Yn, ln, sn, resn, big, ok_res
+
+        def done(it, conv, s):
+            if "A" not in s:
+                s = self.kkt(Y, lam, target)
+            return Y, lam, dict(iterations=it, factorizations=nfac, stationarity=res,
+                                converged=conv, residual=abs(s["r"]), state=s)
+
         for it in range(maxit + 1):
             if res <= gtol and abs(s["r"]) <= ctol:
-                return Y, lam, dict(iterations=it, stationarity=res, converged=True,
-                                    residual=abs(s["r"]), state=s)
+                return done(it, True, s)
             if it == maxit:
                 break
             E0 = net.energy(Y)
+            rhs = np.concatenate([-s["g"], [-s["r"]]])
             accepted = False
-            for _attempt in range(10):
-                A = s["A"] if mu == 0 else (s["A"] + mu * Ifree).tocsc()
-                try:
-                    sol = spla.splu(A, permc_spec="MMD_AT_PLUS_A").solve(np.concatenate([-s["g"], [-s["r"]]]))
-                except RuntimeError:
-                    sol = np.full(A.shape[0], np.nan)
-                if not np.all(np.isfinite(sol)):
-                    mu = max(10 * mu, 1e-8)
-                    continue
-                dt, dlam = sol[:-1], sol[-1]
-                big = float(np.max(np.abs(dt)))
-                if big > step_cap:
-                    dt = dt * (step_cap / big)
-                    dlam = dlam * (step_cap / big)
-                Yn = self.retract(Y, s["D"], dt)
-                ln = lam + dlam
-                sn = self.kkt(Yn, ln, target)
-                resn = float(np.max(np.abs(sn["g"])))
-                rho = 2 * max(abs(lam), abs(ln)) + 1e-12
-                phi0 = E0 + rho * abs(s["r"])
-                phin = net.energy(Yn) + rho * abs(sn["r"])
-                ok_res = resn < 0.5 * res and (not descent or res < 1e-9)
-                if ok_res or phin <= phi0 + 1e-15 * (1 + abs(phi0)):
-                    accepted = True
-                    break
-                mu = max(10 * mu, 1e-8 * float(np.max(net.k)))
+            if lu is not None:                     # chord step: the factorisation in hand
+                sol = lu.solve(rhs)
+                if np.all(np.isfinite(sol)):
+                    accepted, Yn, ln, sn, resn, big, _ = trial(sol, s, res)
+                    # a chord step is kept when it contracts like Newton's (or, damped,
+                    # descends); otherwise the matrix is refreshed
+                    accepted = accepted and (resn <= self.chord_rate * res or mu > 0)
+                if not accepted:
+                    lu = None
             if not accepted:
-                break
-            mu = mu / 100 if mu > 1e-12 else 0.0
+                if "A" not in s:
+                    s = self.kkt(Y, lam, target)
+                for _attempt in range(10):
+                    if max_factorizations is not None and nfac >= max_factorizations:
+                        break
+                    A = s["A"] if mu == 0 else (s["A"] + mu * Ifree).tocsc()
+                    nfac += 1
+                    try:
+                        lu = self.factor(A)
+                        sol = lu.solve(rhs)
+                    except RuntimeError:
+                        lu, sol = None, np.full(A.shape[0], np.nan)
+                    if np.all(np.isfinite(sol)):
+                        accepted, Yn, ln, sn, resn, big, _ = trial(sol, s, res)
+                        if accepted:
+                            break
+                    mu = max(10 * mu, 1e-8 if lu is None else 1e-8 * float(np.max(net.k)))
+                    lu = None
+                if not accepted:
+                    break
+                mu = mu / 100 if mu > 1e-12 else 0.0
+                if descent or not self.reuse:     # a descent takes Newton's own steps
+                    lu = None
             Y, lam, s, res = Yn, ln, sn, resn
             # roundoff floor: a step far below the length scale with a tiny residual
             if big < 1e-14 * net.length_scale and res < 1e-10:
-                return Y, lam, dict(iterations=it + 1, stationarity=res,
-                                    converged=abs(s["r"]) < 1e-12, residual=abs(s["r"]), state=s)
-        return Y, lam, dict(iterations=maxit, stationarity=res, converged=False,
-                            residual=abs(s["r"]), state=None)
+                return done(it + 1, abs(s["r"]) < 1e-12, s)
+        return Y, lam, dict(iterations=maxit, factorizations=nfac, stationarity=res,
+                            converged=False, residual=abs(s["r"]), state=None)
 
     def tangent(self, state):
-        """d(chart coordinates, lambda)/d(theta target) from the KKT matrix of ``state``."""
-        lu = spla.splu(state["A"], permc_spec="MMD_AT_PLUS_A")
+        """d(chart coordinates, lambda)/d(theta target) from the KKT matrix of ``state``;
+        the factorisation is kept in ``state["lu"]`` (for :meth:`soft_modes` and as the
+        first chord matrix of the next corrector)."""
+        lu = state.get("lu")
+        if lu is None:
+            lu = state["lu"] = self.factor(state["A"])
         rhs = np.zeros(state["m"] + 1)
         rhs[-1] = 1.0
         sol = lu.solve(rhs)
         return sol[:-1], sol[-1]
+
+    def soft_modes(self, state, k=2):
+        """The ``k`` eigenvalues of the constrained Hessian (the Hessian of the Lagrangian on
+        the tangent space of the angle constraint, gauge removed) nearest 0, ascending, and
+        their eigenvectors (chart coordinates, (2V, k)).
+
+        Shift-invert without a new factorisation: the (1, 1) block of the inverse KKT matrix
+        is the inverse of the constrained Hessian on that tangent space (and 0 along the
+        constraint gradient), so ARPACK's largest-magnitude eigenvalues ``nu`` of
+        ``x -> (A^-1 [x; 0])[:2V]`` on the free coordinates give ``1 / nu``.  Sparse: the
+        cost is a few dozen triangular solves with ``state["lu"]``."""
+        lu = state.get("lu")
+        if lu is None:
+            lu = state["lu"] = self.factor(state["A"])
+        free = state["free"]
+        m = state["m"]
+        nf = int(free.sum())
+        k = max(1, min(int(k), nf - 2))
+
+        def op(x):
+            v = np.zeros(m + 1)
+            v[:m][free] = np.ravel(x)
+            return lu.solve(v)[:m][free]
+
+        L = spla.LinearOperator((nf, nf), matvec=op, dtype=float)
+        nu, U = spla.eigsh(L, k=k, which="LM", v0=np.ones(nf) / math.sqrt(nf))
+        mu = 1.0 / nu
+        order = np.argsort(mu)
+        V = np.zeros((m, k))
+        V[free] = U[:, order]
+        return mu[order], V

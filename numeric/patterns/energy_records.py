@@ -98,6 +98,11 @@ class EnergyRecord:
     stationarity are 0 by construction, configuration is None and overlap is that of the
     rigid-panel relaxed deployment ``tess.deploy(cos_omega)`` (``inf`` beyond the feasible
     range, where none exists).
+    extra: ``"jumps"`` (when the path jumped branches since the previous record: one dict
+    per jump, as in ``SpringModel.jump_log``: where the followed branch lost stability, its
+    two softest constrained eigenvalues, each candidate minimum's energy and overlap, and
+    the one chosen, the admissible one of lowest energy); ``"spectrum"`` and
+    ``"spectrum_constrained"`` when asked.
     """
 
     cos_omega: float

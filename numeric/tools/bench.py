@@ -365,7 +365,9 @@ def format_report(report):
                     "fit: exponent p of median time ~ unknowns^p over the sizes named (wall "
                     "clock; exponent_cpu: CPU time)"],
         "energy": ["Newton, first steps and SLSQP baseline: the same first steps of the same "
-                   "5x5 path; speedup = median SLSQP / median Newton over those steps"],
+                   "5x5 path; speedup = median SLSQP / median Newton over those steps",
+                   "path at size: the same 40-step path on n x n shells (side pi/3, K = 1, "
+                   "k = 0.4); fit: exponent p of per-step time ~ unknowns^p (1 = linear)"],
         "shape": ["design_shape from the same compatible start (built once, untimed) with the "
                   "same number of iterations; the rim distance each method reached"],
     }

@@ -20,6 +20,11 @@ seconds for the whole row, plus ``per_step`` (median / steps); reported, never a
   ``speedup`` = median SLSQP / median Newton over these same steps (``speedup_range`` from
   the spreads, ``speedup_cpu`` from the median process CPU times); ``max_rel_dE`` = the
   largest relative difference of SLSQP's energies from Newton's at the same cos(omega).
+* ``task="path at size"``: the same 40-step path (``linspace(-1, 1, 41)``) on the n x n
+  shells of ``SCALE_SIZES`` (5, 10, 20, 50; quick: 5, 10), model built untimed, one run each
+  for 20 and 50 (a 50 x 50 path is minutes); ``per_step`` = median / 40, ``jumps`` = the
+  branch jumps on the way.  ``task="fit"``: the exponent ``p`` of per-step time ~
+  unknowns^p (least squares on log-log over those sizes; 1 is linear).
 """
 from __future__ import annotations
 
@@ -28,9 +33,13 @@ import time
 
 import numpy as np
 
-from numeric.tools.bench_timing import timed
+from numeric.tools.bench_timing import fit_exponent, timed
 
-__all__ = ["rows", "slsqp_path"]
+__all__ = ["rows", "slsqp_path", "SCALE_SIZES", "QUICK_SCALE_SIZES"]
+
+SCALE_SIZES = (5, 10, 20, 50)
+QUICK_SCALE_SIZES = (5, 10)
+SCALE_STEPS = 40
 
 
 def _shell(n, K=1.0):
@@ -135,7 +144,28 @@ def rows(quick: bool = False) -> list[dict]:
                     speedup_cpu=st["cpu_median"] / nt["cpu_median"],
                     speedup_range=[st["spread"][0] / nt["spread"][1],
                                    st["spread"][1] / nt["spread"][0]]))
+    out += _scale_rows(quick)
     return out
+
+
+def _scale_rows(quick):
+    from numeric.patterns.energy import SpringModel
+
+    cos = list(np.linspace(-1, 1, SCALE_STEPS + 1))
+    sizes = QUICK_SCALE_SIZES if quick else SCALE_SIZES
+    rows_, unknowns, per = [], [], []
+    for n in sizes:
+        m = SpringModel.from_tessellation(_shell(n))
+        reps = 1 if n >= 20 else (2 if quick else 3)
+        row, _ = _path_row(m, cos, f"{n}x{n}", SCALE_STEPS, reps, None)
+        row["task"] = "path at size"
+        row["jumps"] = len(m.jumps)
+        rows_.append(row)
+        unknowns.append(row["unknowns"])
+        per.append(row["per_step"])
+    rows_.append(dict(task="fit", of="path at size", exponent=fit_exponent(unknowns, per),
+                      sizes=", ".join(f"{n}x{n}" for n in sizes)))
+    return rows_
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -200,7 +200,13 @@ def _check_records(recs, n_states):
             assert _finite_real(value), value
         assert -1 <= r.cos_omega <= 1
         assert float(r.energy) >= -1e-12
-        for ev in r.extra.values():
+        for key, ev in r.extra.items():
+            if key == "jumps":           # the branch jumps since the previous record
+                for j in ev:
+                    assert -1 <= j["cos_omega"] <= r.cos_omega
+                    assert 0 <= j["chosen"] < len(j["candidates"])
+                    assert all(math.isfinite(c["energy"]) for c in j["candidates"])
+                continue
             ev = np.asarray(ev)
             assert ev.dtype.kind == "f" and np.all(np.isfinite(ev))
 

@@ -14,7 +14,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"  # PNG specification, section 5.2 (file signature)
 FILES = ("loop_fig2d.png", "pattern_5x5.png", "deploy_5x5_cos0.png", "energy_fig3a.png",
-         "combined_3x3.png")
+         "combined_3x3.png", "hysteresis_12x12.png")
 
 
 def _run(*args, cwd):
