@@ -466,8 +466,27 @@ def _area_claims(sp, k, c):
     }
 
 
+def _hyperbolic_claims(sp, k, c):
+    eq, lt, gt = c["eq"], c["lt"], c["gt"]
+    K = sp.Symbol("K", real=True)
+    x = c["x"]
+    a, b, cc, d = sp.symbols("a b c d", positive=True)
+    g = sp.Function("gbar")
+    ddg = sp.Derivative(g(x, K), x, 2)
+    R = sp.Rational
+    return {
+        "hyperbolic.continuity": (eq(sp.Limit(g(x, K), K, 0, "-"), g(x, 0)),
+                                  eq(sp.Limit(g(x, K), K, 0, "+"), g(x, 0))),
+        "hyperbolic.witness_void": (eq(a, R(1, 2)), eq(b, R(3, 5)), eq(cc, R(7, 10)),
+                                    eq(d, R(2, 5)), eq(K, -1), eq(a + b, cc + d)),
+        "hyperbolic.not_convex": (lt(sp.Subs(ddg, (x, K), (R(1, 5), -1)), 0),
+                                  gt(sp.Subs(ddg, (x, K), (R(1, 5), R(-1, 10))), 0)),
+        "hyperbolic.share": lt(sp.Subs(ddg, K, -1), 0),
+    }
+
+
 _GROUPS = (_slit_claims, _convexity_claims, _mobius_claims, _planar_claims, _spring_claims,
-           _area_claims)
+           _area_claims, _hyperbolic_claims)
 
 
 @functools.lru_cache(maxsize=None)

@@ -32,6 +32,7 @@ import json
 import sys
 import time
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Callable, ContextManager
 
 from proofs.core import Outcome, combine
@@ -166,6 +167,7 @@ def registry():
     pd12 = PP.s1 * PP.c2 - PP.c1 * PP.s2
     VOID, SPR, AREA = "sqk_symbolic.void", "sqk_symbolic.spring", "sqk_symbolic.area"
     TF, MOB, PL = "sqk_symbolic.ellipse_tf", "sqk_symbolic.mobius", "sqk_symbolic.planar"
+    HYP = "proofs.hyperbolic"
 
     def pr(key, change):
         return set_item(VOID, "PRINTED", key, change)
@@ -341,6 +343,11 @@ def registry():
          set_item(AREA, "PRINTED", "cos_theta", lambda v: -v)),
         ("area.girard", "tan(S/4) = sin^2(s/2) sqrt(sec s) -> sin(s/2) sqrt(sec s)",
          set_item(AREA, "PRINTED", "tan^2(S/4)", lambda v: v / AR.s0**2)),
+        # ---- hyperbolic
+        ("hyperbolic.witness_void", "witness side d = 2/5 -> 1/2 (then a + b != c + d)",
+         set_attr(HYP, "WITNESS", lambda w: dict(w, d=Fraction(1, 2)))),
+        ("hyperbolic.not_convex", "witness curvature K = -1 -> -1/10 (gbar'' > 0 there)",
+         set_attr(HYP, "WITNESS", lambda w: dict(w, K=Fraction(-1, 10)))),
     ]
     return [Mutant(*row) for row in m]
 

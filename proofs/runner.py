@@ -23,6 +23,7 @@ LEMMAS = {
     "planar": "proofs.planar",        # SM Sec. V, Cor. 2 -> convexity.planar
     "spring": "proofs.spring",        # SM Sec. VI.A -> spring.taylor
     "area": "proofs.area",            # main text, shape morphing: covering area, dome ratio
+    "hyperbolic": "proofs.hyperbolic",  # beyond the paper: K < 0, the convexity lemma fails
 }
 
 
