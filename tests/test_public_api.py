@@ -51,6 +51,7 @@ SLITS = [(R(3, 10), R(1, 2), R(2, 5), R(2, 5)), (R(2, 5), R(7, 20), R(3, 10), R(
 def _call(name):
     """(function, valid keyword arguments) of each public entry point."""
     import numeric
+    import numeric.slits.reference_hyperbolic
     import sqk_symbolic as S
 
     table = {
@@ -81,6 +82,13 @@ def _call(name):
         "design_shape": (lambda omega_star, circle, maxiter: _tess().design_shape(
             omega_star, circle=circle, maxiter=maxiter, raise_on_failure=False),
             dict(omega_star=math.pi / 2, circle=0.5, maxiter=2)),
+        "mobility": (lambda joints, cos_omega: _tess().mobility(joints, cos_omega=cos_omega),
+                     dict(joints=[0, 4], cos_omega=None)),
+        "hyperbolic_gbar": (numeric.slits.reference_hyperbolic.hyperbolic_gbar,
+                            dict(a=0.5, b=0.6, c=0.7, d=0.4, K=-1, x=0.2, dps=20)),
+        "enclose_hyperbolic_gbar": (numeric.slits.reference_hyperbolic.enclose_hyperbolic_gbar,
+                                    dict(a="1/2", b="3/5", c="7/10", d="2/5", K=-1, x="1/5",
+                                         digits=20)),
         "energy_path": (lambda cos_omegas, model, dps: _tess().energy_path(
             cos_omegas, model=model, dps=dps, progress=False),
             dict(cos_omegas=[-1.0, 0.0, 1.0], model="multispring", dps=None)),
@@ -99,7 +107,8 @@ NAMES = ["Slit", "Slit.gbar", "Slit.gbar_prime", "Slit.gbar_second", "Slit.angle
          "Loop.__call__", "Loop.derivative", "Loop.compatible_states", "Loop.domain",
          "mobius_loop", "single_spring_energy", "Tessellation.square", "deploy", "design",
          "design_shape", "compatible_states", "energy_path", "gbar", "gbar_prime", "gbar_second",
-         "loop_function", "sym_mobius_loop"]
+         "loop_function", "sym_mobius_loop", "mobility", "hyperbolic_gbar",
+         "enclose_hyperbolic_gbar"]
 
 
 def _valid(result, symbolic_ok, depth=0):

@@ -176,9 +176,13 @@ class KKTSolver:
     # -- Newton corrector ----------------------------------------------------------------
     @staticmethod
     def factor(A):
-        """Sparse LU factorisation of a KKT matrix (SuperLU, minimum-degree ordering of
-        A^T + A: the KKT matrix is symmetric)."""
-        return spla.splu(A, permc_spec="MMD_AT_PLUS_A")
+        """Sparse LU factorisation of a KKT matrix (SuperLU).  The matrix is symmetric, so
+        the ordering is minimum degree on A^T + A and SuperLU's symmetric mode pivots on the
+        diagonal when it is at least 1/100 of its column (otherwise off it: the constraint
+        row has a zero diagonal); this keeps the fill of a symmetric factorisation, about a
+        quarter less than with partial pivoting."""
+        return spla.splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.01,
+                         options=dict(SymmetricMode=True))
 
     def newton(self, Y, lam, target, maxit=12, gtol=None, ctol=None, descent=False, lu=None,
                max_factorizations=None):

@@ -94,6 +94,22 @@ class Tessellation(SquarePattern):
 
         return design_shape(self, omega_star, circle=circle, **kw)
 
+    def mobility(self, joints=None, cos_omega=None, **kw):
+        """First-order internal degrees of freedom of the rigid panels in 3D with revolute
+        (radial) or spherical joints (SM Sec. VIII), at the undeployed pattern
+        (``cos_omega=None``) or at the deployed state ``cos_omega`` (which must close every
+        hinge: a compatible state); ``joints``: None (all revolute), ``{hinge index:
+        "revolute" | "spherical"}`` or the hinge indices (of :meth:`hinges`) made spherical.
+        See :func:`numeric.patterns.mobility.mobility_of` (a dict with ``dof``)."""
+        from numeric.patterns.mobility import mobility_of
+
+        if cos_omega is None:
+            corners = self.corners()
+        else:
+            corners = self.deploy(cos_omega).corners
+        kw.setdefault("gap_tol", 1e-7)
+        return mobility_of(corners, self.hinges(), joints=joints, K=float(self.K), **kw)
+
     def energy_path(self, cos_omegas, model="multispring", dps=None, **kw):
         """Energy along the deployment path (SM Sec. VI): see
         :func:`numeric.patterns.energy.energy_path`."""

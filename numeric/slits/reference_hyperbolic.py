@@ -34,7 +34,7 @@ from fractions import Fraction
 import mpmath
 
 from numeric.input.numbers import exact_number, real_input_mp
-from numeric.input.precision import result, working
+from numeric.input.precision import check_dps, result, working
 
 __all__ = ["hyperbolic_points", "hyperbolic_gbar", "enclose_hyperbolic_gbar",
            "enclose_hyperbolic_turns", "HyperbolicDomainError"]
@@ -109,6 +109,9 @@ def hyperbolic_points(a, b, c, d, K, x, dps=30):
     """The vertices (F2, X1, F1, X2) on the hyperboloid ``<p, p> = 1/K`` (radius
     ``1/sqrt(-K)``) of the void with sides a, b, c, d at ``x = cos(alpha)`` in [-1, 1],
     at ``dps`` digits.  Raises :class:`HyperbolicDomainError` when no convex void exists."""
+    dps = check_dps(dps)
+    if dps is None:
+        raise ValueError("dps must be an integer number of digits (this reference is mpmath only)")
     with working(dps + 10) as ctx:
         (A, B, C, D), Kv = _check_sides(ctx, a, b, c, d, K)
         xv = real_input_mp(ctx, x, "x = cos(alpha)", "[-1, 1]")
@@ -125,6 +128,9 @@ def hyperbolic_gbar(a, b, c, d, K, x, dps=30):
     """cos(beta) at ``x = cos(alpha)`` of the hyperbolic void (module docstring), ``dps``
     digits (10 guard digits, and more for small scaled sides, where the construction
     cancels: see ``_extra_bits``; near the degenerate diagonal X1 = X2 digits are lost)."""
+    dps = check_dps(dps)
+    if dps is None:
+        raise ValueError("dps must be an integer number of digits (this reference is mpmath only)")
     with working(dps + 10) as ctx:
         (A, B, C, D), Kv = _check_sides(ctx, a, b, c, d, K)
         xv = real_input_mp(ctx, x, "x = cos(alpha)", "[-1, 1]")

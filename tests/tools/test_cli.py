@@ -101,8 +101,8 @@ def test_prove_list_is_python_m_proofs_list(tmp_path):
     proc = sqk("prove", "--list", cwd=tmp_path)
     assert_ok(proc)
     names = [line.split()[0] for line in proc.stdout.splitlines()]
-    # source: the lemma modules of the proofs package, in paper order
-    assert names == ["slit", "convexity", "mobius", "planar", "spring", "area"]
+    # source: the lemma modules of the proofs package, in paper order, then beyond the paper
+    assert names == ["slit", "convexity", "mobius", "planar", "spring", "area", "hyperbolic"]
     other = python_m("proofs", "--list", cwd=tmp_path)
     assert_ok(other)
     assert other.stdout == proc.stdout
