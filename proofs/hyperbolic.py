@@ -76,7 +76,8 @@ def _continuity():
 
 
 @LEMMA.step("hyperbolic.witness_void", equation=None,
-            claim="the witness a = 1/2, b = 3/5, c = 7/10, d = 2/5, K = -1 satisfies a + b = c + d, "
+            claim="the witness a = 1/2, b = 3/5, c = 7/10, d = 2/5, K = -1 satisfies "
+                  "a + b = c + d, "
                   "and at cos(alpha) = 1/5 its void exists and is a convex quadrilateral")
 def _witness_void():
     from numeric.slits.reference_hyperbolic import HyperbolicDomainError, enclose_hyperbolic_turns
@@ -89,7 +90,8 @@ def _witness_void():
         turns = enclose_hyperbolic_turns(*_args(w))
     except HyperbolicDomainError as exc:
         return failed("ball arithmetic", *lines, f"  {exc}")
-    lines.append("  w^2 of F1 = u X1 + v X2 + w N certified > 0: the void exists at cos(alpha) = 1/5")
+    lines.append("  w^2 of F1 = u X1 + v X2 + w N certified > 0: the void exists at "
+                 "cos(alpha) = 1/5")
     for name, t in zip(("F2", "X1", "F1", "X2"), turns):
         lines.append(f"  turn at {name}: det[prev, {name}, next] in {t.str(12, radius=True)}")
     signs = {1 if t > 0 else -1 if t < 0 else 0 for t in turns}

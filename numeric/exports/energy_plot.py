@@ -16,7 +16,8 @@ def _loop(sweep):
 def hysteresis_figure(sweep, path=None, title=None):
     """Matplotlib figure of a hysteresis sweep: energy against cos(omega) for both sweeps
     (inadmissible states, panels interpenetrating, drawn hollow) and below it the largest
-    panel overlap depth of each state, the jumps marked by dotted lines and the loop shaded; written as a PNG to ``path`` when given (then closed).
+    panel overlap depth of each state, the jumps marked by dotted lines and the loop shaded;
+    written as a PNG to ``path`` when given (then closed).
     ``sweep``: the dict with keys ``cos_omega``, ``up``, ``down``, ``overlap_up``,
     ``overlap_down``, ``jumps_up``, ``jumps_down``."""
     import matplotlib

@@ -1,9 +1,10 @@
 """Following the energy-minimising path from the undeployed state (SM Sec. VI.B).
 
 The path starts at ``cos(omega) = -1`` (``Y`` = the undeployed pattern, ``E = 0``) and is
-followed by continuation in the opening angle ``theta = pi - omega``: a first-order predictor
-from the KKT tangent, then Newton corrections (:class:`numeric.patterns.energy_kkt.KKTSolver`);
-a step is halved when the corrector needs many iterations or fails.
+followed by continuation in the opening angle ``theta = pi - omega``: a predictor from the KKT
+tangent (second order, from the previous tangent, on networks that reuse factorisations),
+then Newton corrections (:class:`numeric.patterns.energy_kkt.KKTSolver`); a step is halved
+when the corrector needs many iterations or fails, and doubled after an easy one.
 
 Branch selection.  The compact states are degenerate: at ``cos(omega) = -1`` the gauge-fixed
 Hessian has several zero modes besides the path (E grows like ``(pi - omega)^4`` along them),
@@ -162,6 +163,32 @@ class PathFollower:
             chosen=pick))
         return found[pick][3]
 
+    def step(self, Y, lam, state, cur, tgt, h, prev, direction=1.0, max_halvings=30):
+        """One continuation step from the state ``(Y, lam)`` at opening ``cur`` towards
+        ``tgt`` (``direction`` +1: opening; -1: closing), trying ``h`` and halving it while
+        the corrector fails (down to 1e-7 rad).  ``prev``: ``(theta, T, dls)`` of the previous
+        step's tangent (second-order predictor) or None.  Returns ``(accepted, h, halvings,
+        prev)``: ``accepted = (Y, lam, info, theta)`` or None, and this step's tangent as
+        the next ``prev`` (None when nothing was accepted)."""
+        solver = self.solver
+        try:
+            dts, dls = solver.tangent(state)
+        except RuntimeError:      # singular KKT matrix: no first-order predictor
+            dts, dls = np.zeros(2 * solver.network.V), 0.0
+        T = np.einsum("va,vak->vk", dts.reshape(-1, 2), state["D"])
+        halvings = 0
+        for halvings in range(max_halvings):
+            far = cur + direction * h
+            nxt = tgt if direction * (tgt - far) <= 1e-12 else far
+            Yp, lp = self._predict(Y, lam, T, dls, nxt - cur, cur, prev)
+            Yn, ln, inf = self.correct(Yp, lp, nxt, state, small=h < 1e-3)
+            if inf["converged"]:
+                return (Yn, ln, inf, nxt), h, halvings, (cur, T, dls)
+            h *= 0.5
+            if h < 1e-7:
+                break
+        return None, h, halvings, None
+
     def _predict(self, Y, lam, T, dls, dth, cur, prev):
         """Predicted ``(Y, lam)`` a step ``dth`` on: the tangent ``(T, dls)`` (``T`` in 3D,
         (V, 3)), plus with factorisation reuse the second-order term from the previous
@@ -170,7 +197,7 @@ class PathFollower:
         net = self.solver.network
         Z = Y + dth * T
         lp = lam + dls * dth
-        if prev is not None and self.solver.reuse and cur > prev[0]:
+        if prev is not None and self.solver.reuse and cur != prev[0]:
             w = 0.5 * dth * dth / (cur - prev[0])
             Z = Z + w * (T - prev[1])
             lp = lp + w * (dls - prev[2])
@@ -213,8 +240,8 @@ class PathFollower:
         step off it (and any step where the continuation stalls) therefore starts Newton from
         the kinematic deployment when it is available (:meth:`kinematic_start`), which selects
         the branch of the rigid-panel mechanism; every other step is warm-started from the
-        previous solution with the first-order KKT predictor.  ``progress(theta)`` is called
-        after every accepted continuation step.
+        previous solution with the KKT tangent predictor (:meth:`step`).  ``progress(theta)``
+        is called after every accepted continuation step.
 
         Yields ``(target, Y, lam, info)`` for each target.
         """
@@ -244,23 +271,8 @@ class PathFollower:
                     # near the compact state (its hinge gaps grow with the opening)
                     accepted = self._from_kinematic(min(tgt, self.first_step))
                 if accepted is None:
-                    try:
-                        dts, dls = solver.tangent(state)
-                    except RuntimeError:      # singular KKT matrix: no first-order predictor
-                        dts, dls = np.zeros(2 * solver.network.V), 0.0
-                    T = np.einsum("va,vak->vk", dts.reshape(-1, 2), state["D"])
-                    for halvings in range(max_halvings):
-                        nxt = cur + h if tgt - (cur + h) > 1e-12 else tgt
-                        Yp, lp = self._predict(Y, lam, T, dls, nxt - cur, cur, prev)
-                        Yn, ln, inf = self.correct(Yp, lp, nxt, state, small=h < 1e-3)
-                        if inf["converged"]:
-                            accepted = (Yn, ln, inf, nxt)
-                            break
-                        h *= 0.5
-                        if h < 1e-7:
-                            break
-                    if accepted is not None:
-                        prev = (cur, T, dls)
+                    accepted, h, halvings, prev = self.step(Y, lam, state, cur, tgt, h, prev,
+                                                            max_halvings=max_halvings)
                 if accepted is None:
                     prev = None
                     accepted = self._escape(Y, lam, state, cur, tgt)

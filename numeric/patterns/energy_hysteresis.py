@@ -41,24 +41,13 @@ class HysteresisSweep(dict):
 def _sweep_down(m, Y, lam, state, cur, targets, max_halvings=30):
     """Continuation from ``(Y, lam)`` at opening ``cur`` through the descending ``targets``
     (radians); yields ``(target, Y, lam)``; jumps are appended to ``m.follower.jumps``."""
-    f, solver = m.follower, m.solver
-    h = f.escape_step
+    f = m.follower
+    h, prev = f.escape_step, None
     for tgt in targets:
         while cur > tgt + 1e-15:
             h = min(h, cur - tgt)
-            accepted = None
-            dts, dls = solver.tangent(state)
-            for _ in range(max_halvings):
-                nxt = cur - h if (cur - h) - tgt > 1e-12 else tgt
-                Yp = solver.retract(Y, state["D"], dts * (nxt - cur))
-                Yn, ln, inf = solver.newton(Yp, lam + dls * (nxt - cur), nxt, maxit=12,
-                                            lu=state.get("lu"), max_factorizations=3)
-                if inf["converged"]:
-                    accepted = (Yn, ln, inf, nxt)
-                    break
-                h *= 0.5
-                if h < 1e-7:
-                    break
+            accepted, h, halvings, prev = f.step(Y, lam, state, cur, tgt, h, prev,
+                                                 direction=-1.0, max_halvings=max_halvings)
             if accepted is None:
                 accepted = f._escape(Y, lam, state, cur, tgt, direction=-1.0)
                 if accepted is None:
@@ -68,8 +57,8 @@ def _sweep_down(m, Y, lam, state, cur, targets, max_halvings=30):
                 h = max(h, f.escape_step / 2)
             Y, lam, info, cur = accepted
             state = info["state"]
-            if info["factorizations"] <= 2 and info["iterations"] <= 5:
-                h *= 2.0
+            if halvings == 0:
+                h *= f.growth(info)
         yield tgt, Y, lam
 
 

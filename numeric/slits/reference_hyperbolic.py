@@ -105,13 +105,13 @@ def _mp_sign(v):
     return 1 if v >= 0 else -1
 
 
-def hyperbolic_points(a, b, c, d, K, x, dps=30):
-    """The vertices (F2, X1, F1, X2) on the hyperboloid ``<p, p> = 1/K`` (radius
-    ``1/sqrt(-K)``) of the void with sides a, b, c, d at ``x = cos(alpha)`` in [-1, 1],
-    at ``dps`` digits.  Raises :class:`HyperbolicDomainError` when no convex void exists."""
+def _mp_void(a, b, c, d, K, x, dps, out):
+    """Run the construction in a private mpmath context at ``dps`` (+ guard) digits and
+    return ``out(points, cos_beta, r)`` evaluated there (``r = sqrt(-K)``)."""
     dps = check_dps(dps)
     if dps is None:
-        raise ValueError("dps must be an integer number of digits (this reference is mpmath only)")
+        raise ValueError("dps must be an integer number of digits (this reference is mpmath "
+                         "only)")
     with working(dps + 10) as ctx:
         (A, B, C, D), Kv = _check_sides(ctx, a, b, c, d, K)
         xv = real_input_mp(ctx, x, "x = cos(alpha)", "[-1, 1]")
@@ -119,28 +119,24 @@ def hyperbolic_points(a, b, c, d, K, x, dps=30):
             raise ValueError(f"x = cos(alpha) must lie in [-1, 1], got {x!r}")
         r = ctx.sqrt(-Kv)
         ctx.prec += _extra_bits(ctx, [v * r for v in (A, B, C, D)])
-        pts, _ = _construct(A * r, B * r, C * r, D * r, xv, ctx.sqrt(1 - xv * xv), ctx.cosh,
-                            ctx.sinh, ctx.sqrt, _mp_sign)
-        return [result([p / r for p in P], dps) for P in pts]
+        pts, cb = _construct(A * r, B * r, C * r, D * r, xv, ctx.sqrt(1 - xv * xv), ctx.cosh,
+                             ctx.sinh, ctx.sqrt, _mp_sign)
+        return out(pts, cb, r, dps)
+
+
+def hyperbolic_points(a, b, c, d, K, x, dps=30):
+    """The vertices (F2, X1, F1, X2) on the hyperboloid ``<p, p> = 1/K`` (radius
+    ``1/sqrt(-K)``) of the void with sides a, b, c, d at ``x = cos(alpha)`` in [-1, 1],
+    at ``dps`` digits.  Raises :class:`HyperbolicDomainError` when no convex void exists."""
+    return _mp_void(a, b, c, d, K, x, dps,
+                    lambda pts, cb, r, n: [result([p / r for p in P], n) for P in pts])
 
 
 def hyperbolic_gbar(a, b, c, d, K, x, dps=30):
     """cos(beta) at ``x = cos(alpha)`` of the hyperbolic void (module docstring), ``dps``
     digits (10 guard digits, and more for small scaled sides, where the construction
     cancels: see ``_extra_bits``; near the degenerate diagonal X1 = X2 digits are lost)."""
-    dps = check_dps(dps)
-    if dps is None:
-        raise ValueError("dps must be an integer number of digits (this reference is mpmath only)")
-    with working(dps + 10) as ctx:
-        (A, B, C, D), Kv = _check_sides(ctx, a, b, c, d, K)
-        xv = real_input_mp(ctx, x, "x = cos(alpha)", "[-1, 1]")
-        if not -1 <= xv <= 1:
-            raise ValueError(f"x = cos(alpha) must lie in [-1, 1], got {x!r}")
-        r = ctx.sqrt(-Kv)
-        ctx.prec += _extra_bits(ctx, [v * r for v in (A, B, C, D)])
-        _, cb = _construct(A * r, B * r, C * r, D * r, xv, ctx.sqrt(1 - xv * xv), ctx.cosh,
-                           ctx.sinh, ctx.sqrt, _mp_sign)
-        return result(cb, dps)
+    return _mp_void(a, b, c, d, K, x, dps, lambda pts, cb, r, n: result(cb, n))
 
 
 def _rational(value, name):
