@@ -73,6 +73,7 @@ class ArbBackend(ExactSumsBackend):
             self.pi = arb.pi()
         # the hot operations as the C methods themselves (no Python frame per call)
         self.sqrt, self.sin, self.cos = arb.sqrt, arb.sin, arb.cos
+        self.sinh, self.cosh = arb.sinh, arb.cosh
         self.isfinite, self.isnan = arb.is_finite, arb.is_nan
         self.minimum, self.maximum, self.max0 = arb.min, arb.max, arb.nonnegative_part
 
@@ -82,7 +83,8 @@ class ArbBackend(ExactSumsBackend):
         return x if isinstance(x, arb) else arb(x)
 
     #: the face of an mpmath context that :func:`numeric.slits.coefficients.mp_coefficients`
-    #: uses (with ``one``, ``zero``, ``sqrt``, ``sin``, ``cos`` set in ``__init__``)
+    #: uses (with ``one``, ``zero``, ``sqrt``, ``sin``, ``cos``, ``sinh``, ``cosh`` set in
+    #: ``__init__``)
     mpf = staticmethod(arb)
 
     @staticmethod

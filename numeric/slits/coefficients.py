@@ -1,6 +1,8 @@
 r"""Coefficients of one slit: the numbers that define w(u) = 1 + cos(beta) (SM Sec. II).
 
-With ``s_t = sin(t sqrt K)/sqrt K`` (``= t`` at K = 0), u = 1 - cos(alpha), v = 2 - u
+With ``s_t = sin(t sqrt K)/sqrt K`` (``= t`` at K = 0; ``sinh(t sqrt(-K))/sqrt(-K)`` for
+K < 0, and ``cos(t sqrt K)`` is then ``cosh(t sqrt(-K))``: every formula below is an identity
+of power series in K, continued analytically), u = 1 - cos(alpha), v = 2 - u
 (derivation and accuracy in :mod:`numeric.slits.slit`)::
 
     w = N0 u / D(u),  D(u) = h0 v + h1 u + sqrt(q(u)),  q = qb v (Uq - u),
@@ -65,7 +67,7 @@ def mp_coefficients(ctx, lengths, K, planar, mobius, a_minus_c, a_minus_d, ev=No
 
     ``lengths`` = exact (a, b, c, d), ``K`` exact; ``a_minus_c``, ``a_minus_d`` the exact
     differences (so that m - p and the half-angle data do not cancel).  ``ctx`` needs
-    ``one, zero, mpf, sqrt, sin, cos``; ``ev(ctx, exact)`` evaluates an exact number (default
+    ``one, zero, mpf, sqrt, sin, cos`` (``sinh, cosh`` for K < 0); ``ev(ctx, exact)`` evaluates an exact number (default
     :func:`numeric.input.numbers.eval_exact`); ``m_ge_p``: the decision m >= p (i.e.
     a <= c, since m - p = -s_{a+b} s_{a-c}) if the caller made it exactly, else it is taken
     from the computed m and p.  (The ball path of :mod:`numeric.slits.enclose` passes an
@@ -81,6 +83,17 @@ def mp_coefficients(ctx, lengths, K, planar, mobius, a_minus_c, a_minus_d, ev=No
         def cosf(t):
             return ctx.one
         cos2l = ctx.one
+    elif Kv < 0:
+        # a hyperbolic sheet: the same closed forms, continued analytically in K
+        # (sin(t sqrt K)/sqrt K = sinh(t sqrt(-K))/sqrt(-K), cos(t sqrt K) = cosh(t sqrt(-K)))
+        r = ctx.sqrt(-Kv)
+
+        def s(t):
+            return ctx.sinh(t * r) / r
+
+        def cosf(t):
+            return ctx.cosh(t * r)
+        cos2l = ctx.cosh((a + b) * r)
     else:
         r = ctx.sqrt(Kv)
 
@@ -97,6 +110,9 @@ def mp_coefficients(ctx, lengths, K, planar, mobius, a_minus_c, a_minus_d, ev=No
     if mobius:
         if planar:
             P = Q = ctx.one
+        elif Kv < 0:
+            P = ctx.cosh((a + b) * r / 2) ** 2
+            Q = ctx.cosh((a - b) * r / 2) ** 2
         else:
             P = ctx.cos((a + b) * r / 2) ** 2
             Q = ctx.cos((a - b) * r / 2) ** 2

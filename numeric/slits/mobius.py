@@ -40,6 +40,10 @@ def _slits(pairs, K):
         except (TypeError, ValueError):
             raise ValueError(f"each pair must be (a_i, b_i), got {p!r}") from None
         out.append(Slit(a, b, a, b, K=K))
+    if out[0].hyperbolic:
+        raise ValueError(f"curvature K must be >= 0 for the Moebius loop eq:sp-para-loop "
+                         f"(sphere K > 0 or plane K = 0), got {K!r}; a hyperbolic Moebius slit "
+                         "is a Slit(a, b, a, b, K) and its loop a Loop")
     return out
 
 

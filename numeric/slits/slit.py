@@ -130,7 +130,10 @@ _X_NAME = "x = cos(alpha)"
 #: points per chunk of the vectorised float64 evaluation (temporaries stay in cache)
 _CHUNK = 8192
 _SIDES = "0 < a, b, c, d with a + b = c + d < pi/sqrt(K)"
-_KRANGE = "K >= 0 (sphere K > 0, plane K = 0) with a + b < pi/sqrt(K)"
+#: largest scaled half perimeter (a + b) sqrt(-K) of a hyperbolic slit (cosh(50) ~ 2.6e21)
+HYPERBOLIC_MAX = 50
+_KRANGE = ("any real K: sphere K > 0 with a + b < pi/sqrt(K), plane K = 0, hyperbolic sheet "
+           "K < 0 with (a + b) sqrt(-K) <= 50")
 
 
 def _exact_add(*terms):
@@ -151,11 +154,13 @@ def _num(value, dps=60):
 
 
 class Slit:
-    """A slit (convex void) with sides a, b, c, d on curvature K >= 0 (SM Sec. II).
+    """A slit (convex void) with sides a, b, c, d on curvature K (SM Sec. II; K < 0, a
+    hyperbolic sheet, is beyond the paper: the same closed forms continued analytically in K,
+    checked against the hyperboloid construction of :mod:`numeric.slits.reference_hyperbolic`).
 
     Validation on construction (``ValueError`` naming the argument and the allowed range):
-    K >= 0; every side > 0; a + b = c + d (closure; float input within ``SNAP_ULPS`` ulps is
-    snapped, d := a + b - c); a + b < pi/sqrt(K) (a convex spherical quadrilateral has
+    K real; every side > 0; a + b = c + d (closure; float input within ``SNAP_ULPS`` ulps is
+    snapped, d := a + b - c); for K > 0, a + b < pi/sqrt(K) (a convex spherical quadrilateral has
     perimeter 2(a+b) < 2 pi/sqrt(K); this implies every side < pi/sqrt(K)).  Numbers follow
     :mod:`numeric.input.numbers` (strings only through the safe grammar).
 
@@ -182,8 +187,6 @@ class Slit:
             inexact |= flo
         Kx, Kflo = _exact_arg(K, "curvature K", _KRANGE)
         inexact_any = inexact or Kflo
-        if _num(Kx, 30) < 0:
-            raise ValueError(f"curvature K must be >= 0 (sphere K > 0 or plane K = 0), got {K!r}")
         for name, v in zip("abcd", vals):
             if _num(v, 30) <= 0:
                 raise ValueError(f"side {name} must be a positive length, got {v}; "
@@ -212,7 +215,8 @@ class Slit:
         self.a, self.b, self.c, self.d, self.K = a_, b_, c_, d_, Kx
         self.inexact = inexact_any
         self.planar = (Kx == 0)
-        if not self.planar:
+        self.hyperbolic = _num(Kx, 30) < 0
+        if not self.planar and not self.hyperbolic:
             with working(40) as ctx:
                 Kv = eval_exact(ctx, Kx)
                 lim = ctx.pi / ctx.sqrt(Kv)
@@ -222,6 +226,15 @@ class Slit:
                         f"a + b = {mpmath.nstr(per, 8)} must be < pi/sqrt(K) = "
                         f"{mpmath.nstr(lim, 8)} (a convex spherical quadrilateral has perimeter "
                         f"2(a+b) < 2 pi/sqrt(K)); allowed side lengths: {_SIDES}")
+        if self.hyperbolic:
+            with working(40) as ctx:
+                scaled = (eval_exact(ctx, a_) + eval_exact(ctx, b_)) * ctx.sqrt(
+                    -eval_exact(ctx, Kx))
+                if not scaled <= HYPERBOLIC_MAX:
+                    raise ValueError(
+                        f"for K < 0 the scaled half perimeter (a + b) sqrt(-K) = "
+                        f"{mpmath.nstr(scaled, 8)} must be at most {HYPERBOLIC_MAX} (cosh of it "
+                        f"must stay in float64 range); curvature K allowed: {_KRANGE}")
         self.is_mobius = (a_ == c_ and b_ == d_)
         self._a_minus_c = _exact_add((1, a_), (-1, c_))
         self._a_minus_d = _exact_add((1, a_), (-1, d_))

@@ -98,12 +98,13 @@ def test_slit_constructor_rejects_or_builds_a_valid_slit(pos, bad):
 
 
 @pytest.mark.parametrize("K", [None, "1e309", float("nan"), float("inf"), -float("inf"), 1j,
-                               "abc", "__import__('os')", -1, sympy.I, sympy.oo])
+                               "abc", "__import__('os')", -1e6, sympy.I, sympy.oo])
 def test_slit_bad_curvature_names_K_and_its_range(K):
     with pytest.raises(ValueError, match="K") as err:
         Slit(*GOOD, K=K)
     msg = str(err.value)
-    assert ">= 0" in msg or "pi/sqrt(K)" in msg or "finite" in msg or "real" in msg, msg
+    assert ">= 0" in msg or "pi/sqrt(K)" in msg or "finite" in msg or "real" in msg \
+        or "sqrt(-K)" in msg, msg
 
 
 @pytest.mark.parametrize("side", [None, float("nan"), float("inf"), 1j, "abc", "open('f')",

@@ -213,7 +213,6 @@ def test_domain_ends():
 
 # ----------------------------------------------------------------------------- bad input
 @pytest.mark.parametrize("args, match", [
-    ((0.5, 0.4, 0.45, 0.45, -1), "K must be >= 0"),
     ((0.0, 0.4, 0.2, 0.2, 1), "side a must be a positive"),
     ((0.5, -0.4, 0.45, -0.35, 1), "side b must be a positive"),
     ((0.5, 0.4, 0.45, 0.5, 1), "closure a \\+ b = c \\+ d"),

@@ -40,7 +40,6 @@ def _loop():
     ((0.5, 0.375, 0.4375, 0.5, 1), r"a \+ b = c \+ d"),            # closure
     ((0.0, 0.375, 0.4375, -0.0625, 1), r"positive"),                # zero length
     ((-0.5, 0.375, -0.5, 0.375, 1), r"positive"),                   # negative length
-    ((0.5, 0.375, 0.4375, 0.4375, -1), r"K must be >= 0"),          # K < 0
     ((2.0, 2.0, 2.0, 2.0, 1), r"pi/sqrt\(K\)"),                     # every length >= pi/sqrt K
     ((3.0, 0.25, 3.0, 0.25, 1), r"pi/sqrt\(K\)"),                   # a + b >= pi/sqrt K
     ((float("nan"), 0.375, 0.4375, 0.4375, 1), r"finite"),

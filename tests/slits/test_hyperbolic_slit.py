@@ -1,0 +1,123 @@
+"""``Slit`` and ``Loop`` on a hyperbolic sheet (K < 0) against the hyperboloid construction.
+
+The closed forms of numeric.slits (continued analytically in K: sinh/cosh for K < 0) are
+compared with numeric.slits.reference_hyperbolic, which places the void on the hyperboloid
+and measures its angle (no closed form): values to 40 digits, derivatives inside the certified
+balls of its arb_series run, the loop against the chain of the reference (cos(beta_i) =
+gbar_i(-cos(beta_{i+1})), the rule of tests/slits/test_loop.py), and float64 near K = 0-.
+"""
+from __future__ import annotations
+
+import random
+from fractions import Fraction as Fr
+
+import mpmath
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from numeric import Loop, Slit
+from numeric.input.precision import working
+from numeric.slits.reference import reference_gbar
+from numeric.slits.reference_hyperbolic import (HyperbolicDomainError, enclose_hyperbolic_gbar,
+                                                enclose_hyperbolic_turns, hyperbolic_gbar)
+
+
+def _convex_voids(n, seed, K, top=Fr(3, 2)):
+    rng = random.Random(seed)
+    out = []
+    while len(out) < n:
+        a, b, c = (Fr(rng.randint(5, 100), 100) * top for _ in range(3))
+        d = a + b - c
+        x = Fr(rng.randint(-80, 80), 100)
+        if d <= 0:
+            continue
+        try:
+            turns = enclose_hyperbolic_turns(a, b, c, d, K, x)
+        except HyperbolicDomainError:
+            continue
+        if len({t > 0 for t in turns}) == 1:
+            out.append((a, b, c, d, x))
+    return out
+
+
+@pytest.mark.parametrize("K", [-1, Fr(-1, 4), -3])
+def test_gbar_matches_the_hyperboloid_to_40_digits(K):
+    for a, b, c, d, x in _convex_voids(12, 11, K):
+        got = Slit(a, b, c, d, K=K).gbar(x, dps=45)
+        ref = hyperbolic_gbar(a, b, c, d, K, x, dps=45)
+        with working(50) as ctx:
+            assert abs(ctx.mpf(got) - ctx.mpf(ref)) <= ctx.mpf(10) ** -40
+
+
+def test_mobius_slits_match_too():
+    for a, b in ((Fr(1, 2), Fr(3, 5)), (Fr(6, 5), Fr(1, 3))):
+        s = Slit(a, b, a, b, K=-1)
+        assert s.is_mobius
+        for x in (Fr(-1, 2), Fr(1, 5), Fr(9, 10)):
+            with working(50) as ctx:
+                assert abs(ctx.mpf(s.gbar(x, dps=45))
+                           - ctx.mpf(hyperbolic_gbar(a, b, a, b, -1, x, dps=45))) < 1e-40
+
+
+def test_derivatives_lie_in_the_certified_balls():
+    from flint import arb
+
+    for a, b, c, d, x in _convex_voids(8, 12, -1):
+        s = Slit(a, b, c, d, K=-1)
+        _, g1, g2 = enclose_hyperbolic_gbar(a, b, c, d, -1, x, digits=30)
+        for ball, val in ((g1, s.gbar_prime(x, dps=35)), (g2, s.gbar_second(x, dps=35))):
+            assert ball.overlaps(arb(mpmath.nstr(val, 35), "1e-32"))
+        # the package's own certified path (Slit.enclose) on the same slit
+        assert s.enclose("gbar_second", x, digits=20).overlaps(g2)
+
+
+def test_loop_matches_the_reference_chain():
+    sides = [(0.3, 0.5, 0.4, 0.4), (0.4, 0.35, 0.3, 0.45), (0.25, 0.6, 0.35, 0.5),
+             (0.5, 0.45, 0.5, 0.45)]
+    loop = Loop([Slit(*s, K=-1) for s in sides])
+    lo, hi = loop.domain()
+    for x in np.linspace(lo, hi, 7)[1:-1]:
+        y = float(x)
+        with working(60) as ctx:
+            y = ctx.mpf(y)
+            for s in loop.slits[::-1]:            # the sides as stored (d snapped exactly)
+                y = ctx.mpf(hyperbolic_gbar(*s.values(60)[:4], -1, -y, dps=45))
+            assert abs(ctx.mpf(loop(float(x), dps=45)) - y) < 1e-38
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(1e-30, 1e-3), st.floats(-0.99, 0.99))
+def test_float64_keeps_its_digits_as_k_goes_to_zero_from_below(eps, x):
+    a, b, c, d = 0.5, 0.6, 0.7, 0.4
+    neg = Slit(a, b, c, d, K=-eps)
+    f = float(neg.gbar(x))
+    m = neg.gbar(x, dps=30)
+    assert abs(f - float(m)) <= 4e-16 * max(1, abs(f))
+    # and the limit from both sides is the plane's value, with slopes of opposite sign
+    p = float(Slit(a, b, c, d, K=0).gbar(x))
+    s = float(Slit(a, b, c, d, K=eps).gbar(x))
+    assert abs(f - p) <= 10 * eps + 4e-16 and abs(s - p) <= 10 * eps + 4e-16
+    assert abs((f + s) / 2 - p) <= 10 * eps * eps + 1e-15          # the odd part cancels
+
+
+def test_continuous_with_the_sphere_and_the_plane_at_60_digits():
+    a, b, c, d, x = Fr(1, 2), Fr(3, 5), Fr(7, 10), Fr(2, 5), Fr(1, 5)
+    eps = Fr(1, 10**20)
+    h = Slit(a, b, c, d, K=-eps).gbar(x, dps=60)
+    p = reference_gbar(a, b, c, d, 0, x, dps=60)
+    s = reference_gbar(a, b, c, d, eps, x, dps=60)
+    with working(60) as ctx:
+        h, p, s = ctx.mpf(h), ctx.mpf(p), ctx.mpf(s)
+        assert abs((h + s) / 2 - p) < ctx.mpf(10) ** -38        # O(K^2)
+        assert 0 < abs(h - p) * 10**20 < 1                       # O(K), nonzero
+
+
+def test_negative_k_is_accepted_and_named_in_errors():
+    with pytest.raises(ValueError, match="closure"):
+        Slit(0.5, 0.6, 0.7, 0.5, K=-1)
+    with pytest.raises(ValueError, match="side a"):
+        Slit(-0.5, 0.6, 0.7, 0.4, K=-1)
+    assert Slit(0.5, 0.6, 0.7, 0.4, K=-1).hyperbolic
+    assert not Slit(0.5, 0.6, 0.7, 0.4, K=1).hyperbolic
