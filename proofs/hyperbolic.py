@@ -128,26 +128,18 @@ def _not_convex():
             claim="on random convex voids with a + b = c + d at K = -1, gbar'' < 0 for a share "
                   "that grows with the side lengths")
 def _share():
-    from numeric.slits.reference_hyperbolic import (HyperbolicDomainError,
-                                                    enclose_hyperbolic_gbar,
-                                                    enclose_hyperbolic_turns)
+    from numeric.slits.reference_hyperbolic import convex_voids, enclose_hyperbolic_gbar
 
     rng = random.Random(7)
     lines, rows = [], []
     for top in (Fr(1, 2), Fr(1), Fr(2)):
         neg = total = 0
-        while total < 60:
-            a, b, c = (Fr(rng.randint(1, 100), 100) * top for _ in range(3))
-            d = a + b - c
-            x = Fr(rng.randint(-90, 90), 100)
-            if d <= 0:
-                continue
+        for a, b, c, d, x in convex_voids(rng, -1, top):
+            if total == 60:
+                break
             try:
-                turns = enclose_hyperbolic_turns(a, b, c, d, -1, x)
-                if len({t > 0 for t in turns}) != 1:
-                    continue                           # not convex at this opening
                 g2 = enclose_hyperbolic_gbar(a, b, c, d, -1, x, digits=3)[2]
-            except (HyperbolicDomainError, ValueError):
+            except ValueError:                     # sign not decided: gbar'' ~ 0 there
                 continue
             total += 1
             neg += bool(g2 < 0)

@@ -14,8 +14,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from numeric.patterns.energy_follow import ConvergenceError
 from numeric.patterns.energy_inputs import cos_values
 from numeric.patterns.overlap import deepest_overlap

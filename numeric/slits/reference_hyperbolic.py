@@ -29,6 +29,7 @@ the arithmetic of its numbers) and run on
 """
 from __future__ import annotations
 
+import random
 from fractions import Fraction
 
 import mpmath
@@ -37,7 +38,7 @@ from numeric.input.numbers import exact_number, real_input_mp
 from numeric.input.precision import check_dps, result, working
 
 __all__ = ["hyperbolic_points", "hyperbolic_gbar", "enclose_hyperbolic_gbar",
-           "enclose_hyperbolic_turns", "HyperbolicDomainError"]
+           "enclose_hyperbolic_turns", "convex_voids", "HyperbolicDomainError"]
 
 _NAMES = ("side a", "side b", "side c", "side d")
 
@@ -250,3 +251,27 @@ def enclose_hyperbolic_gbar(a, b, c, d, K, x, digits=30, max_prec=4000):
         prec *= 2
     raise ValueError(f"the enclosure did not reach {digits} digits (or decide a sign) "
                      f"within {max_prec} bits")
+
+
+def convex_voids(rng, K=-1, top=1, side_grid=(1, 100), x_max=Fraction(9, 10)):
+    """Random rational voids ``(a, b, c, d, x)`` with a + b = c + d that are certified convex
+    at ``x = cos(alpha)`` on curvature ``K`` (an endless generator).  ``rng``: a
+    ``random.Random`` or a seed; sides ``top * i / n`` with ``i`` uniform in
+    ``side_grid = (lo, n)`` .. n, d = a + b - c (kept when positive); x a multiple of 1/100 in
+    [-x_max, x_max]."""
+    rng = rng if isinstance(rng, random.Random) else random.Random(rng)
+    lo, n = side_grid
+    top = Fraction(top)
+    xm = int(Fraction(x_max) * 100)
+    while True:
+        a, b, c = (Fraction(rng.randint(lo, n), n) * top for _ in range(3))
+        d = a + b - c
+        x = Fraction(rng.randint(-xm, xm), 100)
+        if d <= 0:
+            continue
+        try:
+            turns = enclose_hyperbolic_turns(a, b, c, d, K, x)
+        except (HyperbolicDomainError, ValueError):
+            continue
+        if len({t > 0 for t in turns}) == 1:
+            yield a, b, c, d, x

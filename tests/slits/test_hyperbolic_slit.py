@@ -8,7 +8,6 @@ gbar_i(-cos(beta_{i+1})), the rule of tests/slits/test_loop.py), and float64 nea
 """
 from __future__ import annotations
 
-import random
 from fractions import Fraction as Fr
 
 import mpmath
@@ -20,26 +19,13 @@ from hypothesis import strategies as st
 from numeric import Loop, Slit
 from numeric.input.precision import working
 from numeric.slits.reference import reference_gbar
-from numeric.slits.reference_hyperbolic import (HyperbolicDomainError, enclose_hyperbolic_gbar,
-                                                enclose_hyperbolic_turns, hyperbolic_gbar)
+from numeric.slits.reference_hyperbolic import (convex_voids, enclose_hyperbolic_gbar,
+                                                hyperbolic_gbar)
 
 
 def _convex_voids(n, seed, K, top=Fr(3, 2)):
-    rng = random.Random(seed)
-    out = []
-    while len(out) < n:
-        a, b, c = (Fr(rng.randint(5, 100), 100) * top for _ in range(3))
-        d = a + b - c
-        x = Fr(rng.randint(-80, 80), 100)
-        if d <= 0:
-            continue
-        try:
-            turns = enclose_hyperbolic_turns(a, b, c, d, K, x)
-        except HyperbolicDomainError:
-            continue
-        if len({t > 0 for t in turns}) == 1:
-            out.append((a, b, c, d, x))
-    return out
+    gen = convex_voids(seed, K, top, side_grid=(5, 100), x_max=Fr(4, 5))
+    return [next(gen) for _ in range(n)]
 
 
 @pytest.mark.parametrize("K", [-1, Fr(-1, 4), -3])

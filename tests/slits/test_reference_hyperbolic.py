@@ -8,15 +8,14 @@ the derivatives; the planar and spherical references (numeric.slits.reference) a
 from __future__ import annotations
 
 import math
-import random
 from fractions import Fraction as Fr
 
 import mpmath
 import pytest
 
 from numeric.slits.reference import reference_gbar
-from numeric.slits.reference_hyperbolic import (HyperbolicDomainError, enclose_hyperbolic_gbar,
-                                                enclose_hyperbolic_turns, hyperbolic_gbar,
+from numeric.slits.reference_hyperbolic import (HyperbolicDomainError, convex_voids,
+                                                enclose_hyperbolic_gbar, hyperbolic_gbar,
                                                 hyperbolic_points)
 
 
@@ -36,22 +35,9 @@ def _cosine_rule_gbar(ctx, a, b, c, d, K, x):
     return cb1 * cb2 - ctx.sqrt(1 - cb1**2) * ctx.sqrt(1 - cb2**2)
 
 
-def _voids(n, seed, top=1.5, K=-1):
-    rng = random.Random(seed)
-    out = []
-    while len(out) < n:
-        a, b, c = (Fr(rng.randint(5, 100), 100) * Fr(top).limit_denominator() for _ in range(3))
-        d = a + b - c
-        x = Fr(rng.randint(-80, 80), 100)
-        if d <= 0:
-            continue
-        try:
-            turns = enclose_hyperbolic_turns(a, b, c, d, K, x)
-        except HyperbolicDomainError:
-            continue
-        if len({t > 0 for t in turns}) == 1:          # convex at this opening
-            out.append((a, b, c, d, x))
-    return out
+def _voids(n, seed, top=Fr(3, 2), K=-1):
+    gen = convex_voids(seed, K, top, side_grid=(5, 100), x_max=Fr(4, 5))
+    return [next(gen) for _ in range(n)]
 
 
 @pytest.mark.parametrize("K", [-1, Fr(-1, 3), -4])
