@@ -60,13 +60,14 @@ def _sweep_down(m, Y, lam, state, cur, targets, max_halvings=30):
         yield tgt, Y, lam
 
 
-def hysteresis(tess, cos_omegas, progress=False):
+def hysteresis(tess, cos_omegas):
     """Energy of the multispring model (eq:supp-sp-energy) swept up and back down.
 
     ``tess``: a Tessellation or SpringModel; ``cos_omegas``: the grid, as for
     :func:`numeric.patterns.energy.energy_path` (ascending values from -1, or an int n for
-    n + 1 equally spaced values on [-1, 1]).  The up sweep is ``energy_path`` itself; the
-    down sweep starts from its last state and runs back to the first grid value.  Returns a
+    n + 1 equally spaced values on [-1, 1]).  The up sweep is the path of ``energy_path`` (the
+    same follower, from the undeployed state); the down sweep starts from its last state and
+    runs back to the first grid value.  Returns a
     :class:`HysteresisSweep`.  Errors as ``energy_path`` (ValueError, ConvergenceError).
     """
     from numeric.patterns.energy import _as_model
