@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import math
 
-from numeric.input.numbers import exact_number
-from numeric.input.precision import check_dps
+import mpmath
+
+from numeric.input.numbers import eval_exact, exact_number
+from numeric.input.precision import check_dps, working
 
 __all__ = ["solve_increasing"]
 
@@ -53,3 +55,31 @@ def solve_increasing(fun, lo, hi, tol, ctx=None, x0=None, maxit=400):
             return xn
         x = xn
     return x
+
+
+#: largest scaled half perimeter (a + b) sqrt(-K) of a hyperbolic slit (cosh(50) ~ 2.6e21)
+HYPERBOLIC_MAX = 50
+
+
+def check_scale(a, b, K, hyperbolic, sides_text, k_text):
+    """The size bound of a slit with exact sides a, b (a + b = c + d) on curvature K != 0:
+    a + b < pi/sqrt(K) on the sphere (a convex spherical quadrilateral has perimeter
+    2(a+b) < 2 pi/sqrt(K)); (a + b) sqrt(-K) <= HYPERBOLIC_MAX on a hyperbolic sheet (cosh
+    of it stays in float64 range).  Raises ValueError naming the bound."""
+    with working(40) as ctx:
+        Kv = eval_exact(ctx, K)
+        per = eval_exact(ctx, a) + eval_exact(ctx, b)
+        if hyperbolic:
+            scaled = per * ctx.sqrt(-Kv)
+            if not scaled <= HYPERBOLIC_MAX:
+                raise ValueError(
+                    f"for K < 0 the scaled half perimeter (a + b) sqrt(-K) = "
+                    f"{mpmath.nstr(scaled, 8)} must be at most {HYPERBOLIC_MAX} (cosh of it "
+                    f"must stay in float64 range); curvature K allowed: {k_text}")
+            return
+        lim = ctx.pi / ctx.sqrt(Kv)
+        if not per < lim * (1 - ctx.mpf("1e-35")):
+            raise ValueError(
+                f"a + b = {mpmath.nstr(per, 8)} must be < pi/sqrt(K) = "
+                f"{mpmath.nstr(lim, 8)} (a convex spherical quadrilateral has perimeter "
+                f"2(a+b) < 2 pi/sqrt(K)); allowed side lengths: {sides_text}")

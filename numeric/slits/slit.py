@@ -117,7 +117,7 @@ from numeric.input.precision import result, working
 from numeric.slits import kernel as _k
 from numeric.slits.backend import FLOAT64, FLOAT64_SCALAR, mp_backend
 from numeric.slits.coefficients import SlitCoefficients, for_backend, mp_coefficients
-from numeric.slits.common import _dps, _exact_arg, solve_increasing
+from numeric.slits.common import _dps, _exact_arg, check_scale, solve_increasing
 
 __all__ = ["Slit", "SlitCoefficients", "solve_increasing", "SNAP_ULPS"]
 
@@ -130,8 +130,6 @@ _X_NAME = "x = cos(alpha)"
 #: points per chunk of the vectorised float64 evaluation (temporaries stay in cache)
 _CHUNK = 8192
 _SIDES = "0 < a, b, c, d with a + b = c + d < pi/sqrt(K)"
-#: largest scaled half perimeter (a + b) sqrt(-K) of a hyperbolic slit (cosh(50) ~ 2.6e21)
-HYPERBOLIC_MAX = 50
 _KRANGE = ("any real K: sphere K > 0 with a + b < pi/sqrt(K), plane K = 0, hyperbolic sheet "
            "K < 0 with (a + b) sqrt(-K) <= 50")
 
@@ -216,25 +214,8 @@ class Slit:
         self.inexact = inexact_any
         self.planar = (Kx == 0)
         self.hyperbolic = _num(Kx, 30) < 0
-        if not self.planar and not self.hyperbolic:
-            with working(40) as ctx:
-                Kv = eval_exact(ctx, Kx)
-                lim = ctx.pi / ctx.sqrt(Kv)
-                per = eval_exact(ctx, a_) + eval_exact(ctx, b_)
-                if not per < lim * (1 - ctx.mpf("1e-35")):
-                    raise ValueError(
-                        f"a + b = {mpmath.nstr(per, 8)} must be < pi/sqrt(K) = "
-                        f"{mpmath.nstr(lim, 8)} (a convex spherical quadrilateral has perimeter "
-                        f"2(a+b) < 2 pi/sqrt(K)); allowed side lengths: {_SIDES}")
-        if self.hyperbolic:
-            with working(40) as ctx:
-                scaled = (eval_exact(ctx, a_) + eval_exact(ctx, b_)) * ctx.sqrt(
-                    -eval_exact(ctx, Kx))
-                if not scaled <= HYPERBOLIC_MAX:
-                    raise ValueError(
-                        f"for K < 0 the scaled half perimeter (a + b) sqrt(-K) = "
-                        f"{mpmath.nstr(scaled, 8)} must be at most {HYPERBOLIC_MAX} (cosh of it "
-                        f"must stay in float64 range); curvature K allowed: {_KRANGE}")
+        if not self.planar:
+            check_scale(a_, b_, Kx, self.hyperbolic, _SIDES, _KRANGE)
         self.is_mobius = (a_ == c_ and b_ == d_)
         self._a_minus_c = _exact_add((1, a_), (-1, c_))
         self._a_minus_d = _exact_add((1, a_), (-1, d_))
