@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["hysteresis_figure"]
+__all__ = ["hysteresis_figure", "hysteresis_loop"]
 
 
-def _loop(sweep):
+def hysteresis_loop(sweep):
+    """``(c_down, c_up)`` of a sweep dict: from the first jump of the down sweep (its lowest
+    cos(omega)) to the last jump of the up sweep, where both branches are stable; None when
+    a sweep did not jump."""
     if not sweep["jumps_up"] or not sweep["jumps_down"]:
         return None
     return min(sweep["jumps_down"]), max(sweep["jumps_up"])
@@ -28,7 +31,7 @@ def hysteresis_figure(sweep, path=None, title=None):
     c = np.array(sweep["cos_omega"])
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(7, 6), sharex=True,
                                  gridspec_kw=dict(height_ratios=(2, 1)))
-    loop = _loop(sweep)
+    loop = hysteresis_loop(sweep)
     for key, col, lab in (("up", "C0", "sweep up (from the undeployed state)"),
                           ("down", "C3", "sweep back down")):
         E = np.array(sweep[key])

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 
+from numeric.exports.energy_plot import hysteresis_loop
 from numeric.patterns.energy_follow import ConvergenceError
 from numeric.patterns.energy_inputs import cos_values
 from numeric.patterns.overlap import deepest_overlap
@@ -30,10 +31,9 @@ class HysteresisSweep(dict):
 
     def loop(self):
         """``(c_down, c_up)``: the interval where the sweeps disagree (both branches stable),
-        from the jump of the down sweep to the jump of the up sweep, or None."""
-        if not self["jumps_up"] or not self["jumps_down"]:
-            return None
-        return min(self["jumps_down"]), max(self["jumps_up"])
+        from the jump of the down sweep to the jump of the up sweep, or None
+        (:func:`numeric.exports.energy_plot.hysteresis_loop`)."""
+        return hysteresis_loop(self)
 
 
 def _sweep_down(m, Y, lam, state, cur, targets, max_halvings=30):

@@ -21,6 +21,8 @@ import math
 
 import numpy as np
 
+from numeric.patterns.shape_audit import corners_arg
+
 __all__ = ["mobility_of", "JOINTS"]
 
 JOINTS = ("revolute", "spherical")
@@ -70,10 +72,7 @@ def mobility_of(corners, hinges, joints=None, K=1.0, tol=1e-9, gap_tol=1e-9):
     look at how clear-cut the rank is) and ``joints`` (the type of each hinge).
     Raises ValueError for bad input or an open hinge.
     """
-    C = np.asarray(corners, dtype=float)
-    if C.ndim != 3 or C.shape[1:] != (4, 3) or len(C) < 1 or not np.all(np.isfinite(C)):
-        raise ValueError(f"corners must be a finite array of shape (P, 4, 3), got shape "
-                         f"{getattr(C, 'shape', None)}")
+    C = corners_arg(corners)
     P = len(C)
     if P > 400:
         raise ValueError(f"mobility_of uses a dense rank (6 P unknowns); P must be at most 400, "

@@ -39,11 +39,14 @@ def test_faster_solver_gives_the_reference_energies(key):
     assert np.all(np.abs(E - R)[~zero] <= 1e-12 * R[~zero])
     assert np.all(np.abs(E - R)[zero] <= 1e-12 * R.max())
     assert zero.sum() == 2
-    # the 10 x 10 path jumps branches (fold near cos = -0.185): the jump is recorded
+    # the jumps happen where the reference solver's did (to the resolution of the step
+    # halving near a fold), and each is recorded with the record after it
+    got = [j["cos_omega"] for r in recs for j in r.extra.get("jumps", [])]
+    assert len(got) == len(ref["jumps"])
+    assert np.allclose(got, ref["jumps"], atol=1e-4, rtol=0)
     if n == 10:
         jumped = [r for r in recs if "jumps" in r.extra]
         first = jumped[0].extra["jumps"][0]["cos_omega"]
-        assert -0.19 < first < -0.18
         # up to the fold the path is admissible; every minimum found past it interpenetrates
         assert all(r.overlap == 0.0 for r in recs if r.cos_omega < first)
         assert all(c["overlap"] > 0 for c in jumped[0].extra["jumps"][0]["candidates"])
@@ -101,9 +104,16 @@ def test_hysteresis_of_the_12x12_path():
     sw = hysteresis(_shell(12), grid)
     c = np.array(sw["cos_omega"])
     up, down = np.array(sw["up"]), np.array(sw["down"])
-    # the slow deployment leaves its branch once, near cos = -0.41 (the fold)
+    # the slow deployment leaves its branch once, near cos = -0.41 (the fold named in the
+    # issue that asked for this sweep)
     assert len(sw["jumps_up"]) == 1 and -0.42 < sw["jumps_up"][0] < -0.40
+    # the up sweep is the path of energy_path: the same fold as there (independent call)
+    ref = [j["cos_omega"] for r in energy_path(_shell(12), grid, progress=False,
+                                               configurations=False)
+           for j in r.extra.get("jumps", [])]
+    assert ref == sw["jumps_up"]
     lo, hi = sw.loop()
+    # the down sweep leaves the upper branch well below the fold (measured: -0.719)
     assert lo < -0.6 and hi == sw["jumps_up"][0]
     # below the loop and above it the two sweeps, continued from opposite ends, meet the
     # same states; inside it they are on different branches

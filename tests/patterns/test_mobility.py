@@ -90,7 +90,8 @@ def test_sm_sec_viii_four_spherical_joints_make_the_right_column_floppy(designed
     assert tess.mobility(cos_omega=0.0)["dof"] == 0
     # any four of the five hinges around the right column made spherical: two free motions
     for S in itertools.combinations(around, 4):
-        assert tess.mobility(S, cos_omega=0.0)["dof"] == 2
+        assert tess.mobility(S, cos_omega=0.0)["dof"] == 2 == _reference_dof(deployed, H, set(S))
+    assert _reference_dof(deployed, H) == 0
 
 
 def test_bad_input(designed):
