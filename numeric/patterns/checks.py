@@ -19,7 +19,7 @@ def measured_ratios(pat):
     kd = |X2 F2|/|F2 F1| (geodesic distances, eq:supp-sp-EqSys-1)."""
     L = pat.layout
     K = float(pat.K)
-    rk = math.sqrt(K)
+    rk = math.sqrt(abs(K))
     G = pat.G
     dist = lambda i, j: geodesic_distance(FloatLib, G[i, 0], G[i, 1], G[j, 0], G[j, 1], K, rk)
     kb = np.zeros((pat.M - 1, pat.N - 1))
@@ -36,7 +36,7 @@ def great_circle_residual(pat):
     L = pat.layout
     P = to_point(pat.G[:, 0], pat.G[:, 1], float(pat.K))
     if float(pat.K) != 0:
-        P = P * math.sqrt(float(pat.K))
+        P = P * math.sqrt(abs(float(pat.K)))
     else:
         P = np.concatenate([P[:, :2], np.ones((len(P), 1))], axis=1)
     out = 0.0
@@ -57,8 +57,8 @@ def sm_residuals(pat):
     """
     K = float(pat.K)
     P = to_point(pat.G[:, 0], pat.G[:, 1], K)
-    if K > 0:
-        P = P * math.sqrt(K)
+    if K != 0:
+        P = P * math.sqrt(abs(K))
     else:
         P = np.concatenate([P[:, :2], np.ones((len(P), 1))], axis=1)
     vid = pat.layout.vid
@@ -72,6 +72,8 @@ def sm_residuals(pat):
     def dg(u, v):
         if K == 0:
             return float(np.linalg.norm(u[:2] - v[:2]))
+        if K < 0:                 # Minkowski unit vectors: cosh d = x x' - y y' - z z'
+            return math.acosh(max(1.0, float(u[0] * v[0] - u[1] * v[1] - u[2] * v[2])))
         return math.acos(max(-1.0, min(1.0, float(u @ v / np.linalg.norm(u) /
                                                   np.linalg.norm(v)))))
 

@@ -6,7 +6,13 @@ Two models, one entry point :func:`energy_path`:
     Every panel is six springs between its four corners (edges and diagonals) with rest
     length ``l0`` = the undeployed chord length and stiffness ``k = 1/l0``,
     ``E(Y) = sum_n (k_n / 2) (l_n(Y) - l0_n)^2``; hinge corners are shared vertices on the
-    sphere ``|y| = 1/sqrt(K)`` (``K > 0``) or in the plane (``K = 0``).  For a given
+    sphere ``|y| = 1/sqrt(K)`` (``K > 0``), on the upper sheet of the hyperboloid
+    ``x^2 - y^2 - z^2 = 1/|K|`` in Minkowski space (``K < 0``) or in the plane (``K = 0``).
+    Lengths are chords of the ambient space: Euclidean ``|y_i - y_j| = 2 sin(d/2)/sqrt(K)``
+    on the sphere, Minkowski ``sqrt(-G(y_i - y_j, y_i - y_j)) = 2 sinh(d/2)/sqrt(-K)`` on the
+    hyperboloid (``G = diag(1, -1, -1)``, ``d`` the geodesic distance), so E is continuous
+    through ``K = 0`` from both sides; angles on the hyperboloid are measured with ``G``
+    (:mod:`numeric.patterns.energy_network`).  For a given
     ``cos(omega)`` E is minimised subject to the kinematic constraint
     ``eta(y_{1,2}, y_{2,2}, y'_{3,2}) = cos(omega)`` (SM, definition of eta), imposed as the
     signed opening angle ``theta = pi - omega`` at the apex, with the rigid motion fixed by a
@@ -14,8 +20,8 @@ Two models, one entry point :func:`energy_path`:
     continuation from the undeployed state ``cos(omega) = -1``.
 
 ``model="single-spring"`` (eq:cosc1hatsk)
-    For 3 x 3 tessellations: the closed form ``E_S(cos beta_1)`` of the single-spring model
-    (:func:`numeric.slits.spring.single_spring_energy`).
+    For 3 x 3 tessellations with ``K >= 0``: the closed form ``E_S(cos beta_1)`` of the
+    single-spring model (:func:`numeric.slits.spring.single_spring_energy`).
 
 The objects of the multispring model, one module each:
 
@@ -92,14 +98,16 @@ class SpringModel:
     ----------
     rest_corners : array (P, 4, 3)
         Undeployed corners of every panel, in order around the panel.  On the sphere of
-        radius ``1/sqrt(K)`` centred at the origin for ``K > 0``; in one plane for ``K = 0``.
+        radius ``1/sqrt(K)`` centred at the origin for ``K > 0``; on the upper sheet of the
+        hyperboloid ``x^2 - y^2 - z^2 = 1/|K|`` (Minkowski coordinates) for ``K < 0``; in one
+        plane for ``K = 0``.
     hinges : iterable of tuples of ``(panel_index, corner_index)``
         Corners that are one vertex of the connected tessellation (they must coincide in
         the undeployed pattern).
     omega_triple : three ``(panel_index, corner_index)``
         The corners giving ``y_{1,2}, y_{2,2}, y'_{3,2}`` with
         ``cos(omega) = eta(y_{1,2}, y_{2,2}, y'_{3,2})``.
-    K : real number >= 0
+    K : finite real number
         Gaussian curvature.
     orientation : +1, -1 or None
         Sign of the opening; ``None`` derives it from the pattern (the apex moves towards
@@ -128,13 +136,15 @@ class SpringModel:
 
     # -- the parts' data ----------------------------------------------------------------
     K = _part_attr("network", "K", "Gaussian curvature.")
-    sK = _part_attr("network", "sK", "sqrt(K).")
+    sK = _part_attr("network", "sK", "sqrt(|K|).")
+    metric = _part_attr("network", "metric", "Diagonal (eps, 1, 1) of the ambient form "
+                        "(eps = +1 for K >= 0, -1 for K < 0).")
     P = _part_attr("network", "P", "Number of panels.")
     V = _part_attr("network", "V", "Number of vertices.")
     rest_corners = _part_attr("network", "rest_corners", "Undeployed corners (P, 4, 3).")
     corner_vertex = _part_attr("network", "corner_vertex", "Vertex of each corner (P, 4).")
     Y0 = _part_attr("network", "Y0", "Undeployed vertices (V, 3).")
-    n0 = _part_attr("network", "n0", "Plane normal (K = 0; zeros for K > 0).")
+    n0 = _part_attr("network", "n0", "Plane normal (K = 0; zeros otherwise).")
     plane_point = _part_attr("network", "plane_point", "A point of the plane (K = 0).")
     I = _part_attr("network", "I", "First vertex of every spring.")  # noqa: E741
     J = _part_attr("network", "J", "Second vertex of every spring.")
@@ -158,15 +168,15 @@ class SpringModel:
         return self.network.normal(Y)
 
     def energy(self, Y):
-        """E(Y) of eq:supp-sp-energy (chord lengths), float64."""
+        """E(Y) of eq:supp-sp-energy (chord lengths of the ambient space), float64."""
         return self.network.energy(Y)
 
     def energy_grad(self, Y):
-        """Euclidean gradient dE/dY, shape (V, 3)."""
+        """Coordinate gradient dE/dY, shape (V, 3)."""
         return self.network.energy_grad(Y)
 
     def energy_hess(self, Y):
-        """Euclidean Hessian d2E/dY2 as a sparse (3V, 3V) matrix."""
+        """Coordinate Hessian d2E/dY2 as a sparse (3V, 3V) matrix."""
         return self.network.energy_hess(Y)
 
     def theta(self, Y):
@@ -225,7 +235,7 @@ class SpringModel:
         selection) ``deploy(cos_omega).corners``.
         """
         check_tessellation_like(tess)
-        K = number_as_float(tess.K, "tess.K", "[0, inf)")
+        K = number_as_float(tess.K, "tess.K", "(-inf, inf)")
         meta = dict(K=K, M=count(tess.M, "tess.M", 1), N=count(tess.N, "tess.N", 1),
                     side=number_as_float(tess.side, "tess.side", "(0, inf)"))
         try:
@@ -394,6 +404,10 @@ def _single_spring_path(tess, cos_list, exact_list, dps, admissible):
             or not callable(getattr(tess, "slits", None)):
         raise ValueError("the single-spring model is defined for 3 x 3 tessellations "
                          "(tess must be a 3 x 3 Tessellation)")
+    K = number_as_float(tess.K, "tess.K", "(-inf, inf)")
+    if K < 0:
+        raise ValueError(f"the single-spring model (eq:cosc1hatsk) is defined for K >= 0, "
+                         f"got tess.K = {K!r}; use model='multispring' for K < 0")
     slits = tess.slits()
     out = []
     for c, ex in zip(cos_list, exact_list):
@@ -406,7 +420,7 @@ def _single_spring_path(tess, cos_list, exact_list, dps, admissible):
             raise ValueError(f"tess.deploy({c}) does not give a configuration with corners: "
                              f"{exc}") from None
         depth, pair = (math.inf, None) if corners is None else \
-            deepest_overlap(corners, number_as_float(tess.K, "tess.K", "[0, inf)"))
+            deepest_overlap(corners, K)
         if admissible and depth > 0:
             raise _inadmissible(tess, c, depth, pair, tess.panel_ids)
         out.append(EnergyRecord(cos_omega=c, energy=E, constraint_residual=0.0,
@@ -436,9 +450,10 @@ def hessian_spectrum(tess, cos_omega, k=6, constrained=False, state=None):
     ``tess``: Tessellation or SpringModel; ``cos_omega``: one number in [-1, 1]; ``k``: an
     integer >= 1 (at most the number of free coordinates are returned); ``constrained``:
     bool.  The state at ``cos_omega`` is found by continuation from cos(omega) = -1 (or
-    passed as ``state=(Y, lam)``: vertices (V, 3) on the model's sphere / plane and the
-    multiplier).  The Hessian is taken in orthonormal tangent coordinates of the vertices
-    with the three gauge coordinates removed (so rigid motions are not zero modes).
+    passed as ``state=(Y, lam)``: vertices (V, 3) on the model's sphere / hyperboloid /
+    plane and the multiplier).  The Hessian is taken in orthonormal tangent coordinates of
+    the vertices with the three gauge coordinates removed (so rigid motions are not zero
+    modes).
     ``constrained=False`` gives the Hessian of E alone (plus the multiplier term) on all
     free coordinates: a zero eigenvalue is an infinitesimal zero-energy mode; at a floppy
     (K = 0, parallelogram) state there is one, along the path.  ``constrained=True``
@@ -461,8 +476,11 @@ def hessian_spectrum(tess, cos_omega, k=6, constrained=False, state=None):
 def _check_on_manifold(m, Y):
     scale = m.length_scale
     if m.K > 0:
-        R = 1.0 / m.sK
-        if np.max(np.abs(np.linalg.norm(Y, axis=1) - R)) > 1e-6 * R:
+        if not m.network.on_manifold(Y, 1e-6):
             raise ValueError("state[0] (vertices Y) must lie on the sphere |y| = 1/sqrt(K)")
+    elif m.K < 0:
+        if not m.network.on_manifold(Y, 1e-6):
+            raise ValueError("state[0] (vertices Y) must lie on the upper sheet of the "
+                             "hyperboloid x^2 - y^2 - z^2 = 1/|K|, x > 0")
     elif np.max(np.abs((Y - m.plane_point) @ m.n0)) > 1e-6 * scale:
         raise ValueError("state[0] (vertices Y) must lie in the plane of the pattern")

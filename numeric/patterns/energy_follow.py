@@ -65,8 +65,12 @@ class PathFollower:
 
         Corners of one hinge group are averaged (a relaxed deployment has gaps at the
         disconnected hinges), the result is projected onto the manifold and moved rigidly
-        into the gauge (apex at its undeployed position, y_{1,2} on the undeployed great
-        circle through the apex).
+        into the gauge (apex at its undeployed position, y_{1,2} on the undeployed geodesic
+        through the apex).  For K != 0 the rigid motion is ``L = F0 g F^T g`` with
+        ``g = diag(metric)`` and the frames ``F = [a, b, (g a) x (g b)]``, ``a`` the unit
+        normal at the apex and ``b`` the unit tangent towards y_{1,2}: ``F^T g F = g``, so
+        ``L`` is a rotation (K > 0) or an orthochronous Lorentz transformation (K < 0)
+        taking the frame of the placement to that of the undeployed pattern.
         """
         net, con = self.solver.network, self.solver.constraint
         x1, f2 = con.x1, con.f2
@@ -74,16 +78,18 @@ class PathFollower:
         Y = np.zeros((net.V, 3))
         np.add.at(Y, net.corner_vertex.ravel(), c)
         Y /= np.bincount(net.corner_vertex.ravel(), minlength=net.V)[:, None]
-        if net.K > 0:
-            Y *= (1.0 / net.sK / np.linalg.norm(Y, axis=1))[:, None]
+        if net.K != 0:
+            Y = net.to_manifold(Y)
+            g = net.metric
 
             def frame(Z):
-                a = Z[x1] / np.linalg.norm(Z[x1])
-                b = Z[f2] - (Z[f2] @ a) * a
-                b /= np.linalg.norm(b)
-                return np.column_stack([a, b, np.cross(a, b)])
+                a = net.normal(Z[[x1]])[0]
+                b = Z[f2] - net.eps * net.inner(Z[f2], a) * a
+                b /= np.sqrt(net.inner(b, b))
+                return np.column_stack([a, b, np.cross(a * g, b * g)])
 
-            Rm = frame(net.Y0) @ frame(Y).T
+            F = frame(Y)
+            Rm = frame(net.Y0) @ (g[:, None] * F.T * g[None, :])
             return Y @ Rm.T
         n = net.n0
         Y = Y - np.outer((Y - net.plane_point) @ n, n)
@@ -193,7 +199,7 @@ class PathFollower:
         """Predicted ``(Y, lam)`` a step ``dth`` on: the tangent ``(T, dls)`` (``T`` in 3D,
         (V, 3)), plus with factorisation reuse the second-order term from the previous
         step's tangent ``prev = (theta, T, dls)`` (a finite difference of the tangents),
-        projected back onto the sphere."""
+        projected back onto the manifold."""
         net = self.solver.network
         Z = Y + dth * T
         lp = lam + dls * dth
@@ -201,8 +207,8 @@ class PathFollower:
             w = 0.5 * dth * dth / (cur - prev[0])
             Z = Z + w * (T - prev[1])
             lp = lp + w * (dls - prev[2])
-        if net.K > 0:
-            Z = Z * (1.0 / net.sK / np.linalg.norm(Z, axis=1))[:, None]
+        if net.K != 0:
+            Z = net.to_manifold(Z)
         return Z, lp
 
     def correct(self, Yp, lp, theta, state, small=False):

@@ -2,16 +2,22 @@
 
 Minimise E(Y) of eq:supp-sp-energy subject to ``theta(Y) = target`` (the constraint of
 :mod:`numeric.patterns.energy_constraint`, equivalent to eta = cos(omega) of
-eq:supp-pl-opt-energy) on the product of spheres (planes).  The rigid motion (three
-parameters, as the three fixed spherical coordinates in eq:supp-pl-opt-energy) is fixed by
-keeping the apex ``y_{2,2}`` at its undeployed position and ``y_{1,2}`` on the undeployed great
-circle (line for K = 0) through ``y_{2,2}`` and ``y_{1,2}``; the energy does not depend on it.
+eq:supp-pl-opt-energy) on the product of spheres (hyperboloids for K < 0, planes for K = 0;
+:mod:`numeric.patterns.energy_network`).  The rigid motion (three parameters, as the three
+fixed spherical coordinates in eq:supp-pl-opt-energy) is fixed by keeping the apex ``y_{2,2}``
+at its undeployed position and ``y_{1,2}`` on the undeployed geodesic (great circle, the
+hyperboloid's section by a plane through the origin for K < 0, line for K = 0) through
+``y_{2,2}`` and ``y_{1,2}``; the energy does not depend on it.
 
 Riemannian Newton / SQP: each iteration works in tangent coordinates of the current point
-(2 per vertex, minus the 3 gauge coordinates), with the exact gradient and the sparse
-analytic Hessian of the Lagrangian ``E + lam (theta - target)``, solves the KKT system with a
-sparse LU factorisation and retracts onto the sphere by normalisation.  A full step that does
-not decrease the l1 merit function is Levenberg-Marquardt damped.
+(2 per vertex, minus the 3 gauge coordinates; the directions are orthonormal in the ambient
+form ``<., .>`` of the network, which is positive definite on every tangent plane), with the
+exact gradient and the sparse analytic Hessian of the Lagrangian ``E + lam (theta - target)``,
+solves the KKT system with a sparse LU factorisation and retracts onto the surface along the
+ray from the origin (:meth:`SpringNetwork.to_manifold`).  That retraction moves a point
+``y + t u`` (``<u, u> = 1``) with acceleration ``-K y``, so the chart Hessian carries the
+curvature term ``-K <u, u> y . dL/dY = -eps sqrt(|K|) n . dL/dY`` on its diagonal.  A full
+step that does not decrease the l1 merit function is Levenberg-Marquardt damped.
 
 Cost.  The sparsity pattern of the KKT matrix is fixed along a path, so it is computed once
 (:meth:`KKTSolver.pattern`) and each assembly scatters new values into it.  A factorisation
@@ -97,21 +103,24 @@ class KKTSolver:
     def chart(self, Y):
         """Tangent directions D (V, 2, 3) of the chart coordinates at Y.
 
-        Two orthonormal tangent directions per vertex; the gauge coordinates have zero
-        direction: both of the apex y_{2,2}, and the second of y_{1,2} (whose first direction
-        is along the great circle / line through y_{2,2}).
+        Two tangent directions per vertex, orthonormal in the ambient form ``<., .>`` (for
+        ``g = metric``: ``t1 = (g n) x aux``, ``t2 = (g n) x (g t1)``, both ``<n, .>``-orthogonal);
+        the gauge coordinates have zero direction: both of the apex y_{2,2}, and the second
+        of y_{1,2} (whose first direction is along the geodesic through y_{2,2}).
         """
+        net = self.network
         x1, f2 = self.constraint.x1, self.constraint.f2
-        n = self.network.normal(Y)
+        g = net.metric
+        n = net.normal(Y)
         aux = np.where(np.abs(n[:, [0]]) < 0.9, np.array([[1.0, 0, 0]]),
                           np.array([[0, 1.0, 0]]))
-        t1 = np.cross(n, aux)
-        t1 /= np.linalg.norm(t1, axis=1)[:, None]
-        t2 = np.cross(n, t1)
+        t1 = np.cross(n * g, aux)
+        t1 /= np.sqrt(net.inner(t1, t1))[:, None]
+        t2 = np.cross(n * g, t1 * g)
         D = np.stack([t1, t2], axis=1)
         w = Y[x1] - Y[f2]
-        w = w - n[f2] * (n[f2] @ w)
-        D[f2, 0] = w / np.linalg.norm(w)
+        w = w - net.eps * n[f2] * net.inner(n[f2], w)
+        D[f2, 0] = w / np.sqrt(net.inner(w, w))
         D[f2, 1] = 0.0
         D[x1] = 0.0
         return D
@@ -119,8 +128,8 @@ class KKTSolver:
     def retract(self, Y, D, dt):
         """Move along the chart coordinates dt (length 2V) and project onto the manifold."""
         Z = Y + np.einsum("va,vak->vk", dt.reshape(-1, 2), D)
-        if self.network.K > 0:
-            Z *= (1.0 / self.network.sK / np.linalg.norm(Z, axis=1))[:, None]
+        if self.network.K != 0:
+            Z = self.network.to_manifold(Z)
         return Z
 
     # -- KKT system ----------------------------------------------------------------------
@@ -156,9 +165,9 @@ class KKTSolver:
             Dt[3 * k_:3 * k_ + 3, 2 * k_:2 * k_ + 2] = D[v].T
         Ht = lam * (Dt.T @ Hth9 @ Dt)
         diag = np.zeros(2 * V)
-        if net.K > 0:
+        if net.K != 0:        # curvature term of the retraction (module docstring)
             nrm = net.normal(Y)
-            diag -= net.sK * np.repeat(np.einsum("vk,vk->v", nrm, gL), 2)
+            diag -= net.eps * net.sK * np.repeat(np.einsum("vk,vk->v", nrm, gL), 2)
         free = pat["free"]
         diag[~free] = 1.0
         g[~free] = 0.0

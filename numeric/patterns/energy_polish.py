@@ -4,7 +4,10 @@ The residual of the KKT conditions of eq:supp-sp-energy under the opening constr
 gradient of the Lagrangian ``E + lam (theta - target)`` and ``theta - target``) is evaluated
 in mpmath at ``dps + guard`` digits in a private context
 (:func:`numeric.input.precision.working`); the correction uses the float64 KKT factorisation at
-the float solution as the approximate Jacobian.
+the float solution as the approximate Jacobian.  The geometry is that of
+:mod:`numeric.patterns.energy_network` for every sign of K: the ambient form
+``<a, b> = eps a_0 b_0 + a_1 b_1 + a_2 b_2``, chord springs ``sqrt(<d, d>)``, the surface
+``K <y, y> = 1``.
 """
 from __future__ import annotations
 
@@ -12,7 +15,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from numeric.input.precision import check_dps, result, to_ctx, working
-from numeric.patterns.energy_constraint import grad_x, q_of, theta_parts
+from numeric.patterns.energy_constraint import grad_x, metric_sign, q_of, theta_parts
 
 __all__ = ["polish_state"]
 
@@ -24,26 +27,29 @@ class _MpProblem:
         net, con = solver.network, solver.constraint
         self.ctx, self.net, self.con = ctx, net, con
         self.Dm, self.freevars = Dm, freevars
-        self.parts = theta_parts()
+        self.eps = metric_sign(net.K)
+        self.parts = theta_parts(self.eps)
         mp = ctx.mpf
-        if net.K > 0:
-            self.R = 1 / ctx.sqrt(to_ctx(ctx, net.K))
-            self.sK = ctx.sqrt(to_ctx(ctx, net.K))
-        else:
-            self.R = None
-            self.sK = mp(0)
+        self.sK = ctx.sqrt(abs(to_ctx(ctx, net.K)))
         self.n0 = [mp(float(c)) for c in net.n0]
         rest = [[mp(float(c)) for c in row] for row in net.Y0]
-        if net.K > 0:
+        if net.K != 0:
             for row in rest:
-                self.to_sphere(row)
-        self.l0 = [ctx.sqrt(sum((rest[i][t] - rest[j][t]) ** 2 for t in range(3)))
-                   for i, j in zip(net.I, net.J)]
+                self.to_manifold(row)
+        self.l0 = []
+        for i, j in zip(net.I, net.J):
+            d = [rest[i][t] - rest[j][t] for t in range(3)]
+            self.l0.append(ctx.sqrt(self.form(d, d)))
 
-    def to_sphere(self, row):
-        """Scale a vertex (list of 3 mp numbers, in place) onto the sphere of radius R."""
-        nr = self.ctx.sqrt(sum(c * c for c in row))
-        row[:] = [c * self.R / nr for c in row]
+    def form(self, a, b):
+        """The ambient form ``<a, b> = eps a_0 b_0 + a_1 b_1 + a_2 b_2`` (mp lists)."""
+        return self.eps * a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+    def to_manifold(self, row):
+        """Scale a vertex (list of 3 mp numbers, in place) onto ``K <y, y> = 1`` along the
+        ray from the origin (the row is near the surface: a polish correction)."""
+        nr = self.ctx.sqrt(self.eps * self.form(row, row))
+        row[:] = [c / (self.sK * nr) for c in row]
 
     def residual(self, Yq, lamq, tq):
         """(E, chart gradient of the Lagrangian on the free coordinates, theta - tq wrapped to
@@ -53,15 +59,16 @@ class _MpProblem:
         l0, sK, n0 = self.l0, self.sK, self.n0
         gE = [[mp(0)] * 3 for _ in range(net.V)]
         Eq = mp(0)
+        g3 = (self.eps, 1, 1)
         for n_, (i, j) in enumerate(zip(net.I, net.J)):
             d = [Yq[i][t] - Yq[j][t] for t in range(3)]
-            l = ctx.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
+            l = ctx.sqrt(self.form(d, d))
             dl = l - l0[n_]
             Eq += dl * dl / (2 * l0[n_])
             f = dl / (l0[n_] * l)
             for t in range(3):
-                gE[i][t] += f * d[t]
-                gE[j][t] -= f * d[t]
+                gE[i][t] += f * g3[t] * d[t]
+                gE[j][t] -= f * g3[t] * d[t]
         x9 = Yq[con.x1] + Yq[con.f2] + Yq[con.f1]
         args = q_of(x9, sK, n0) + [mp(con.sigma)]
         S = parts["S"][0](*args)
@@ -78,15 +85,15 @@ class _MpProblem:
         D3 = []
         for v, a_ in self.freevars:
             dq = [mp(float(c)) for c in self.Dm[v, a_]]
-            if net.K > 0:
+            if net.K != 0:
                 nv = [c * sK for c in Yq[v]]
             else:
                 nv = n0
             if v == con.f2:
                 dq = [Yq[con.x1][t] - Yq[v][t] for t in range(3)]
-            pr = sum(dq[t] * nv[t] for t in range(3))
+            pr = self.eps * self.form(dq, nv)
             dq = [dq[t] - pr * nv[t] for t in range(3)]
-            nd = ctx.sqrt(sum(c * c for c in dq))
+            nd = ctx.sqrt(self.form(dq, dq))
             dq = [c / nd for c in dq]
             D3.append(dq)
             g.append(sum(dq[t] * gE[v][t] for t in range(3)))
@@ -119,9 +126,9 @@ def polish_state(solver, Y, lam, target, dps, iterations=12, cos_omega=None):
         mp = ctx.mpf
         prob = _MpProblem(ctx, solver, s["D"], freevars)
         Yq = [[mp(float(c)) for c in row] for row in Y]
-        if net.K > 0:
+        if net.K != 0:
             for row in Yq:
-                prob.to_sphere(row)
+                prob.to_manifold(row)
         lamq = mp(float(lam))
         if cos_omega is None:
             tq = to_ctx(ctx, target)
@@ -150,9 +157,9 @@ def polish_state(solver, Y, lam, target, dps, iterations=12, cos_omega=None):
             for k, (v, a_) in enumerate(freevars):
                 for t in range(3):
                     Yq[v][t] += mp(float(sol[2 * v + a_])) * D3[k][t]
-            if net.K > 0:
+            if net.K != 0:
                 for v in set(v for v, _ in freevars):
-                    prob.to_sphere(Yq[v])
+                    prob.to_manifold(Yq[v])
             lamq += mp(float(sol[-1]))
         Eq, g, r, D3, th = prob.residual(Yq, lamq, tq)
         gmax = max(abs(c) for c in g) if g else mp(0)

@@ -10,9 +10,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from numeric.patterns.energy_network import SPRING_PAIRS
+from numeric.patterns.energy_network import SPRING_PAIRS, chord_lengths
 
-__all__ = ["EnergyRecord", "EnergyConfiguration", "energy_from_json", "mpstr"]
+__all__ = ["EnergyRecord", "EnergyConfiguration", "energy_from_json", "mpstr",
+           "SPRING_LENGTHS"]
+
+#: the ``spring_length`` values of an export and the form ``(eps, 1, 1)`` of their chord
+#: ``sqrt(eps d_0^2 + d_1^2 + d_2^2)``: Euclidean (K >= 0) and Minkowski
+#: ``sqrt(-G(d, d))``, ``G = diag(1, -1, -1)`` (K < 0; numeric.patterns.energy_network)
+SPRING_LENGTHS = {"chord": (1.0, 1.0, 1.0), "minkowski chord": (-1.0, 1.0, 1.0)}
 
 
 def mpstr(x, dps):
@@ -32,7 +38,8 @@ class EnergyConfiguration:
 
     ``to_json()`` (JSON text, like ``Configuration.to_json``) has the deploy schema (K, M, N,
     side, cos_omega, panels[id, corners], residual = |eta - cos(omega)|) plus ``energy``,
-    ``spring_length`` ("chord"), ``springs`` (the corner pairs) and per panel
+    ``spring_length`` ("chord" for K >= 0, "minkowski chord" for K < 0: corners are then
+    Minkowski vectors on the hyperboloid), ``springs`` (the corner pairs) and per panel
     ``rest_corners`` (undeployed corners) so that the energy can be recomputed from the file
     alone (:func:`energy_from_json`); after an mpmath polish also ``energy_mp`` and per panel
     ``corners_mp`` (decimal strings).
@@ -75,7 +82,7 @@ class EnergyConfiguration:
             "panels": panels,
             "residual": float(self.residual),
             "energy": float(self.energy),
-            "spring_length": "chord",
+            "spring_length": "chord" if m.K >= 0 else "minkowski chord",
             "springs": [list(p) for p in SPRING_PAIRS],
         }
         if hasattr(self.energy, "_mpf_"):
@@ -127,8 +134,9 @@ def energy_from_json(doc):
     """Recompute the multispring energy (eq:supp-sp-energy: chord springs, k = 1/l0) from an
     :meth:`EnergyConfiguration.to_json` export (text or the parsed dict).
 
-    Needs ``spring_length == "chord"`` and per panel ``corners`` and ``rest_corners`` (4 x 3
-    finite numbers); ``springs`` (corner pairs in 0..3) defaults to :data:`SPRING_PAIRS`.
+    Needs ``spring_length`` in :data:`SPRING_LENGTHS` ("chord": Euclidean; "minkowski
+    chord": ``sqrt(-G(d, d))``) and per panel ``corners`` and ``rest_corners`` (4 x 3 finite
+    numbers); ``springs`` (corner pairs in 0..3) defaults to :data:`SPRING_PAIRS`.
     """
     if isinstance(doc, (str, bytes)):
         import json
@@ -140,9 +148,11 @@ def energy_from_json(doc):
     if not isinstance(doc, dict):
         raise ValueError(f"doc must be JSON text or a dict (an energy configuration export), "
                          f"got {type(doc).__name__}")
-    if doc.get("spring_length") != "chord":
-        raise ValueError("only chord spring lengths are supported (doc['spring_length'] must "
-                         "be 'chord')")
+    kind = doc.get("spring_length")
+    if not (isinstance(kind, str) and kind in SPRING_LENGTHS):
+        raise ValueError(f"doc['spring_length'] must be one of "
+                         f"{', '.join(map(repr, SPRING_LENGTHS))}, got {kind!r}")
+    h = np.array(SPRING_LENGTHS[kind])
     pairs = doc.get("springs", SPRING_PAIRS)
     try:
         pairs = [(int(a), int(b)) for a, b in pairs]
@@ -166,9 +176,12 @@ def energy_from_json(doc):
             raise ValueError("every panel needs 'corners' and 'rest_corners' (4 x 3 finite "
                              "numbers)")
         for a, b in pairs:
-            l0 = float(np.linalg.norm(x[a] - x[b]))
-            l = float(np.linalg.norm(y[a] - y[b]))
+            l0 = float(chord_lengths(x[a] - x[b], h))
+            l = float(chord_lengths(y[a] - y[b], h))
             if not l0 > 0:
-                raise ValueError("a panel's rest corners coincide (rest length 0)")
+                raise ValueError("a panel's rest corners coincide (rest length 0) or are not "
+                                 "spacelike apart (minkowski chord)")
+            if not l >= 0:
+                raise ValueError("a panel's corners are not spacelike apart (minkowski chord)")
             E += 0.5 * (l - l0) ** 2 / l0
     return E

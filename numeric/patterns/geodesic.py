@@ -1,11 +1,15 @@
 """Geodesic primitives of the pattern solver, written once for three arithmetic back ends.
 
-Points are stored by *physical gnomonic coordinates* ``(U, V)``: the point is
-``(1, sqrt(K) U, sqrt(K) V) / sqrt(K (1 + K (U^2 + V^2)))`` on the sphere of radius
-``1/sqrt(K)`` (outward normal ~ +x, U to the right (+y), V up (+z)), and ``(U, V, 0)`` for
-``K = 0``.  Geodesics are straight lines in ``(U, V)`` for every K, and the geodesic distance
-is ``atan2(sqrt(K) |p x q|, p.q) / sqrt(K)``, so every formula here is continuous at
-``K = 0`` (plane).
+Points are stored by *physical gnomonic coordinates* ``(U, V)``: with ``r = sqrt(|K|)`` the
+point is ``(1, r U, r V) / (r sqrt(1 + K (U^2 + V^2)))``, on the sphere of radius ``1/r``
+(``K > 0``; outward normal ~ +x, U to the right (+y), V up (+z)), on the upper sheet of the
+hyperboloid ``x^2 - y^2 - z^2 = 1/r^2`` of Minkowski space (``K < 0``; Beltrami-Klein
+coordinates on the disc ``1 + K (U^2 + V^2) > 0``), and ``(U, V, 0)`` for ``K = 0``.
+Geodesics are straight lines in ``(U, V)`` for every K.  With ``c = 1 + K (U U' + V V')`` and
+``s^2 = |dU|^2 + K (U V' - V U')^2`` (so that ``c^2 + K s^2 = n n'``, Lagrange's identity)
+the geodesic distance is ``atan2(r s, c) / r`` on the sphere and ``atanh(r s / c) / r`` on
+the hyperboloid: one formula in ``K``, continuous through ``K = 0`` (plane) from both
+sides.
 
 Back ends (``lib`` argument): :data:`FloatLib` (numpy float64 arrays), :data:`DualLib`
 (vectorised forward-mode dual numbers :class:`Dual`, for the exact Jacobian of
@@ -18,7 +22,8 @@ import math
 
 import numpy as np
 
-__all__ = ["Dual", "FloatLib", "DualLib", "MpLib", "geodesic_distance", "slerp", "to_point"]
+__all__ = ["Dual", "FloatLib", "DualLib", "MpLib", "geodesic_distance", "root_k", "slerp",
+           "to_point"]
 
 
 class Dual:
@@ -72,7 +77,9 @@ class FloatLib:
 
     sqrt = staticmethod(np.sqrt)
     sin = staticmethod(np.sin)
+    sinh = staticmethod(np.sinh)
     atan2 = staticmethod(np.arctan2)
+    atanh = staticmethod(np.arctanh)
 
 
 class DualLib:
@@ -88,9 +95,17 @@ class DualLib:
         return Dual(np.sin(x.v), x.d * np.cos(x.v)[:, None])
 
     @staticmethod
+    def sinh(x):
+        return Dual(np.sinh(x.v), x.d * np.cosh(x.v)[:, None])
+
+    @staticmethod
     def atan2(y, x):
         r2 = x.v * x.v + y.v * y.v
         return Dual(np.arctan2(y.v, x.v), (y.d * x.v[:, None] - x.d * y.v[:, None]) / r2[:, None])
+
+    @staticmethod
+    def atanh(x):
+        return Dual(np.arctanh(x.v), x.d / (1 - x.v * x.v)[:, None])
 
 
 class MpLib:
@@ -100,25 +115,37 @@ class MpLib:
         self.ctx = ctx
         self.sqrt = np.frompyfunc(ctx.sqrt, 1, 1)
         self.sin = np.frompyfunc(ctx.sin, 1, 1)
+        self.sinh = np.frompyfunc(ctx.sinh, 1, 1)
         self.atan2 = np.frompyfunc(ctx.atan2, 2, 1)
+        self.atanh = np.frompyfunc(ctx.atanh, 1, 1)
+
+
+def root_k(m, K):
+    """``sqrt(|K|)`` (``m`` = math or an mpmath context): the scale of every formula here."""
+    return m.sqrt(abs(K))
 
 
 def _sinc_k(lib, z, K, rk):
-    """sin(sqrt(K) z) / (sqrt(K) z), 1 for K = 0."""
+    """sin(r z) / (r z) for K > 0, sinh(r z) / (r z) for K < 0 (``r = sqrt(|K|)``), 1 for
+    K = 0."""
     if K == 0:
         return 1
-    return lib.sin(z * rk) / (z * rk)
+    return (lib.sin(z * rk) if K > 0 else lib.sinh(z * rk)) / (z * rk)
 
 
 def geodesic_distance(lib, up, vp, uq, vq, K, rk):
-    """Geodesic distance of two points given by physical gnomonic coordinates (any K >= 0,
-    ``rk = sqrt(K)``): ``atan2(sqrt(K) |p x q|, p.q) / sqrt(K)``, the plane distance at K = 0."""
+    """Geodesic distance of two points given by physical gnomonic coordinates (any real K,
+    ``rk = sqrt(|K|)``): ``atan2(r s, c) / r`` (K > 0), ``atanh(r s / c) / r`` (K < 0), the
+    plane distance at K = 0 (``s, c``: module docstring)."""
     du, dv = up - uq, vp - vq
     if K == 0:
         return lib.sqrt(du * du + dv * dv)
     cross = up * vq - vp * uq
     s = lib.sqrt(du * du + dv * dv + K * (cross * cross))
-    return lib.atan2(rk * s, 1 + K * (up * uq + vp * vq)) / rk
+    c = 1 + K * (up * uq + vp * vq)
+    if K > 0:
+        return lib.atan2(rk * s, c) / rk
+    return lib.atanh(rk * s / c) / rk
 
 
 def slerp(lib, up, vp, uq, vq, t, K, rk):
@@ -141,11 +168,13 @@ def slerp(lib, up, vp, uq, vq, t, K, rk):
 
 def to_point(u, v, K):
     """Gnomonic physical coordinates -> 3D points (float arrays) on the sphere of radius
-    ``1/sqrt(K)`` centred at the origin, or the plane ``z = 0`` for ``K = 0``."""
+    ``1/sqrt(K)`` centred at the origin (K > 0), on the upper sheet of the hyperboloid
+    ``x^2 - y^2 - z^2 = 1/|K|`` (K < 0, Minkowski coordinates), or the plane ``z = 0`` for
+    ``K = 0``."""
     u = np.asarray(u, dtype=float)
     v = np.asarray(v, dtype=float)
     if K == 0:
         return np.stack([u, v, np.zeros_like(u)], axis=-1)
-    rk = math.sqrt(K)
+    rk = math.sqrt(abs(K))
     n = np.sqrt(1 + K * (u * u + v * v))
     return np.stack([np.ones_like(u) / rk, u, v], axis=-1) / n[..., None]

@@ -2,8 +2,9 @@
 
 :func:`overlap` is the largest penetration depth between any two panels of a configuration
 (0 when no two panels overlap).  Panels are geodesic quadrilaterals on the sphere of
-curvature ``K > 0`` (radius ``R = 1/sqrt(K)``, centred at the origin) or plane quadrilaterals
-(``K = 0``), given by their corners ``(P, 4, 3)`` in order around each panel (the layout of
+curvature ``K > 0`` (radius ``R = 1/sqrt(K)``, centred at the origin), geodesic quadrilaterals
+on the hyperboloid ``x^2 - y^2 - z^2 = 1/|K|`` (``K < 0``; :func:`_pair_depths_hyperbolic`)
+or plane quadrilaterals (``K = 0``), given by their corners ``(P, 4, 3)`` in order around each panel (the layout of
 ``Configuration.corners`` and of ``tess.corners()``).
 
 Method
@@ -64,9 +65,9 @@ class InadmissibleError(ValueError):
 
 
 def _corners_arg(corners, K, tol):
-    K = float(real_input_float(K, "K", "[0, inf)"))
-    if np.ndim(K) != 0 or not K >= 0:
-        raise ValueError(f"K must be a real number in [0, inf), got {K!r}")
+    K = float(real_input_float(K, "K", "(-inf, inf)"))
+    if np.ndim(K) != 0 or not math.isfinite(K):
+        raise ValueError(f"K must be a finite real number, got {K!r}")
     tol = float(real_input_float(tol, "tol", "[0, 1e-3]"))
     if not 0 <= tol <= 1e-3:
         raise ValueError(f"tol must be a real number in [0, 1e-3], got {tol!r}")
@@ -203,6 +204,53 @@ def _pair_depths(C, K, pairs, level=0):
     return out
 
 
+def _minkowski(A, B):
+    """Minkowski products ``x x' - y y' - z z'`` of the rows of A and B (..., 3)."""
+    return A[..., 0] * B[..., 0] - A[..., 1] * B[..., 1] - A[..., 2] * B[..., 2]
+
+
+def _pair_depths_hyperbolic(C, K, pairs):
+    """Depth (a length) of every candidate pair on the hyperboloid (K < 0).  Each pair is
+    moved by the Lorentz boost taking the normalised Minkowski mean of its eight corners to
+    ``(1, 0, 0)`` and drawn in the Beltrami-Klein chart ``(y/x, z/x)`` there: geodesics are
+    straight lines and the whole plane is one chart, so no pair needs splitting.  The
+    separating-axis depth ``d`` of the chart is scaled back to a length as the hyperbolic
+    distance between the chart points ``q -/+ (d/2) n`` (as on the sphere)."""
+    R = 1.0 / math.sqrt(-K)
+    U = C / R                                                       # unit hyperboloid
+    UA, UB = U[pairs[:, 0]], U[pairs[:, 1]]
+    n = np.concatenate([UA, UB], axis=1).sum(axis=1)
+    n = n / np.sqrt(_minkowski(n, n))[:, None]
+    n0, nv = n[:, 0], n[:, 1:]
+    w = (n0 - 1) / np.maximum(np.einsum("nd,nd->n", nv, nv), 1e-300)
+
+    def boosted(X):               # B X with B n = (1, 0, 0), for X (n, k, 3)
+        x0 = n0[:, None] * X[..., 0] - np.einsum("nd,nkd->nk", nv, X[..., 1:])
+        dot = np.einsum("nd,nkd->nk", nv, X[..., 1:])
+        xs = X[..., 1:] - nv[:, None, :] * X[..., :1] + (w[:, None] * dot)[..., None] \
+            * nv[:, None, :]
+        return np.concatenate([x0[..., None], xs], axis=-1)
+
+    chart = lambda X: (lambda Y: Y[..., 1:] / Y[..., :1])(boosted(X))
+    A, B = _hull_order(chart(UA)), _hull_order(chart(UB))
+    d, ax, mid = _sat(A, B)
+    out = np.zeros(len(pairs))
+    hit = d > 0
+    if np.any(hit):
+        m0 = 0.5 * (A[hit].mean(axis=1) + B[hit].mean(axis=1))
+        axh = ax[hit]
+        q = m0 + (mid[hit] - np.einsum("nd,nd->n", m0, axh))[:, None] * axh
+        half = 0.5 * d[hit][:, None] * axh
+
+        def lift(g):              # chart point -> unit hyperboloid (boosted frame)
+            Y = np.concatenate([np.ones((len(g), 1)), g], axis=1)
+            return Y / np.sqrt(np.maximum(_minkowski(Y, Y), 1e-300))[:, None]
+
+        D = lift(q - half) - lift(q + half)           # Minkowski chord 2 sinh(dist/2)
+        out[hit] = 2 * R * np.arcsinh(0.5 * np.sqrt(np.maximum(-_minkowski(D, D), 0.0)))
+    return out
+
+
 def _exclude_arg(exclude, P):
     if exclude is None:
         return set()
@@ -236,8 +284,18 @@ def deepest_overlap(corners, K, tol=DEFAULT_TOL, exclude=None):
         if rdev > 1e-6 * max(R, scale):
             raise ValueError(f"corners must lie on the sphere |x| = 1/sqrt(K) = {R:.6g} "
                              f"(largest deviation {rdev:.3g})")
+    if K < 0:
+        R = 1.0 / math.sqrt(-K)
+        rdev = np.abs(_minkowski(C, C) * (-K) - 1).max()
+        if rdev > 1e-6 or not np.all(C[..., 0] > 0):
+            raise ValueError(f"corners must lie on the upper sheet of the hyperboloid "
+                             f"x^2 - y^2 - z^2 = 1/|K| = {R * R:.6g}, x > 0 (largest relative "
+                             f"deviation {rdev:.3g})")
     cen = C.mean(axis=1)
     rad = np.linalg.norm(C - cen[:, None, :], axis=2).max(axis=1)
+    if K < 0:                     # a panel bends below the chords of its corners: add
+        sag = (1 - 1 / np.sqrt(_minkowski(cen, cen) * (-K))) * np.linalg.norm(cen, axis=1)
+        rad = rad + 2 * sag       # twice the sagitta at the mean to the bounding radius
     tree = cKDTree(cen)
     pairs = tree.query_pairs(2.0 * float(rad.max()) * (1 + 1e-9) + 1e-12 * scale,
                              output_type="ndarray")
@@ -253,6 +311,8 @@ def deepest_overlap(corners, K, tol=DEFAULT_TOL, exclude=None):
     if K == 0:
         Q = _plane_coordinates(C, scale)
         d, _, _ = _sat(_hull_order(Q[pairs[:, 0]]), _hull_order(Q[pairs[:, 1]]))
+    elif K < 0:
+        d = _pair_depths_hyperbolic(C, K, pairs)
     else:
         d = _pair_depths(C, K, pairs)
     k = int(np.argmax(d))
@@ -267,8 +327,9 @@ def overlap(corners, K, tol=DEFAULT_TOL, exclude=None):
     0.0 when no two panels overlap).
 
     ``corners``: ``(P, 4, 3)`` panel corners in order around each panel, on the sphere
-    ``|x| = 1/sqrt(K)`` centred at the origin (``K > 0``) or in one plane (``K = 0``);
-    ``K``: a real number >= 0; ``tol`` in ``[0, 1e-3]``: depths up to ``tol`` times the
+    ``|x| = 1/sqrt(K)`` centred at the origin (``K > 0``), on the upper sheet of the
+    hyperboloid ``x^2 - y^2 - z^2 = 1/|K|`` (``K < 0``, Minkowski coordinates) or in one
+    plane (``K = 0``); ``K``: a real number; ``tol`` in ``[0, 1e-3]``: depths up to ``tol`` times the
     median panel edge are contacts (shared hinge vertices, closed slits) and count as 0.
     Two panels overlapping in area or one crossing another's edge give a positive depth:
     the minimum translation distance separating them (method: module docstring).

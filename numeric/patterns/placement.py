@@ -86,18 +86,20 @@ class _Num:
 # rigid placement
 # ----------------------------------------------------------------------------------------
 def _unit_points(tess, dps):
-    """Vertices as unit vectors (K > 0) or plane points (K = 0): float or mp object array."""
+    """Vertices as unit vectors: on the unit sphere (K > 0), on the unit hyperboloid
+    ``x^2 - y^2 - z^2 = 1`` (K < 0), or plane points ``(u, v, 1)`` (K = 0): float or mp
+    object array."""
     K = tess.K
     if dps is None:
         G = tess.G
         if float(K) == 0:
             return np.stack([G[:, 0], G[:, 1], np.ones(len(G))], axis=1)
-        rk = math.sqrt(float(K))
+        rk = math.sqrt(abs(float(K)))
         n = np.sqrt(1 + float(K) * (G[:, 0] ** 2 + G[:, 1] ** 2))
         return np.stack([np.ones(len(G)), rk * G[:, 0], rk * G[:, 1]], axis=1) / n[:, None]
     with working(dps) as ctx:
         Kv = to_ctx(ctx, tess.Kmp if hasattr(tess, "Kmp") else K)
-        rk = ctx.sqrt(Kv)
+        rk = ctx.sqrt(abs(Kv))
         out = np.empty((tess.layout.nv, 3), dtype=object)
         for i in range(tess.layout.nv):
             u, v = to_ctx(ctx, tess.Gmp[i, 0]), to_ctx(ctx, tess.Gmp[i, 1])
@@ -109,20 +111,52 @@ def _unit_points(tess, dps):
         return out
 
 
-def _rotation(planar, k, c, s, num):
-    """Rotation by angle with cos c, sin s about unit axis k (sphere) or point k (plane)."""
+def _rotation(kind, k, c, s, num):
+    """Rotation by the angle with cos c, sin s (counter-clockwise seen from outside) about the
+    unit axis k (``kind = "sphere"``), about the point k of the plane (``"plane"``), or the
+    Lorentz rotation about the timelike unit vector k of the hyperboloid (``"hyperboloid"``:
+    ``R = c I + (1 - c) k (G k)^T - s G [k]_x`` with ``G = diag(1, -1, -1)``; it keeps the
+    Minkowski form ``G`` and k, and at ``k = (1, 0, 0)`` turns ``(y, z)`` by the angle)."""
     one = 1 if num.ctx is None else num.ctx.one
     zero = 0 * one
-    if planar:
+    if kind == "plane":
         x, y = k[0], k[1]
         return np.array([[c, -s, x - c * x + s * y], [s, c, y - s * x - c * y],
                          [zero, zero, one]], dtype=object if num.ctx else float)
     kx, ky, kz = k
     C = 1 - c
+    if kind == "hyperboloid":
+        return np.array([[c + kx * kx * C, -kx * ky * C + kz * s, -kx * kz * C - ky * s],
+                         [ky * kx * C + kz * s, c - ky * ky * C, -ky * kz * C - kx * s],
+                         [kz * kx * C - ky * s, -kz * ky * C + kx * s, c - kz * kz * C]],
+                        dtype=object if num.ctx else float)
     return np.array([[c + kx * kx * C, kx * ky * C - kz * s, kx * kz * C + ky * s],
                      [ky * kx * C + kz * s, c + ky * ky * C, ky * kz * C - kx * s],
                      [kz * kx * C - ky * s, kz * ky * C + kx * s, c + kz * kz * C]],
                     dtype=object if num.ctx else float)
+
+
+def _gap(kind, p, q, num, rk):
+    """Distance measure of the two images p, q of a hinge vertex (unit vectors): the plane
+    distance, or the chord ``2 sin(d/2)`` of the unit sphere / the Minkowski chord
+    ``2 sinh(d/2)`` of the unit hyperboloid, scaled by ``1/sqrt(|K|)``.  Near the chart
+    centre the normal component ``p0 - q0`` is second order: it is taken from the unit
+    conditions, ``(p0 - q0)(p0 + q0) = -+ sum_i (p_i - q_i)(p_i + q_i)`` (i = 1, 2), so that the
+    rounding of ``p0, q0`` (of size 1) does not become a gap of size eps/sqrt(|K|)."""
+    d1, d2 = p[1] - q[1], p[2] - q[2]
+    if kind == "plane":
+        d = p - q
+        return num.sqrt(d[0] * d[0] + d[1] * d[1])
+    sgn = -1 if kind == "sphere" else 1
+    s0 = p[0] + q[0]
+    if s0 > 0.5:
+        d0 = sgn * (d1 * (p[1] + q[1]) + d2 * (p[2] + q[2])) / s0
+    else:
+        d0 = p[0] - q[0]
+    if kind == "sphere":
+        return num.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / rk
+    g2 = d1 * d1 + d2 * d2 - d0 * d0
+    return num.sqrt(g2 if g2 > 0 else 0 * g2) / rk
 
 
 def _placement_plan(tess):
@@ -155,8 +189,8 @@ class Configuration:
     """A deployed (relaxed) tessellation at ``cos_omega`` (a float, or an mpf with ``dps``).
 
     Attributes: ``tess``, ``cos_omega``, ``dps``, ``angles`` (dict node -> (alpha, beta,
-    gamma, delta)), ``transforms`` (per panel: 3x3 rotation (K > 0, unit sphere) or
-    homogeneous planar motion (K = 0)), ``corners`` (numpy ``(P, 4, 3)`` deployed corners,
+    gamma, delta)), ``transforms`` (per panel: 3x3 rotation (K > 0, unit sphere), Lorentz
+    transformation (K < 0, unit hyperboloid) or homogeneous planar motion (K = 0)), ``corners`` (numpy ``(P, 4, 3)`` deployed corners,
     float, same order as ``tess.corners()``), ``residuals`` (gaps at the disconnected hinges,
     lengths, eq:supp-sp-comp; mp values when ``dps`` is given), ``disconnected``,
     ``overlap`` (the largest penetration depth between any two panels, a length, 0.0 when
@@ -300,7 +334,9 @@ def deploy(tess, cos_omega, dps=None, admissible=False):
 def _place(tess, cos_omega, dps, states):
     """Rigid placement of the panels from the slit states (steps 2 and 3)."""
     L = tess.layout
-    planar = float(tess.K) == 0
+    Kf = float(tess.K)
+    planar = Kf == 0
+    kind = "plane" if planar else ("sphere" if Kf > 0 else "hyperboloid")
     X = _unit_points(tess, dps)
     tree, disc = _placement_plan(tess)
     ctx_mgr = working(dps) if dps is not None else None
@@ -321,22 +357,19 @@ def _place(tess, cos_omega, dps, states):
                 c, s = -num.cos(th), num.sin(th)
             if not child_next:
                 s = -s
-            R[b] = R[a].dot(_rotation(planar, X[v], c, s, num))
+            R[b] = R[a].dot(_rotation(kind, X[v], c, s, num))
         pv = L.panel_vertices
         cor = []
         for pidx in range(len(R)):
             cor.append(np.array([R[pidx].dot(X[v]) for v in pv[pidx]]))
         cor = np.array(cor)
         res = []
+        rk = None if planar else num.sqrt(abs(num.conv(
+            tess.Kmp if (ctx is not None and hasattr(tess, "Kmp")) else tess.K)))
         for v, a, b in disc:
-            diff = R[a].dot(X[v]) - R[b].dot(X[v])
-            if planar:
-                g = num.sqrt(diff[0] * diff[0] + diff[1] * diff[1])
-            else:
-                g = num.sqrt(diff[0] * diff[0] + diff[1] * diff[1] + diff[2] * diff[2]) / \
-                    num.sqrt(num.conv(tess.Kmp if (ctx is not None and hasattr(tess, "Kmp"))
-                                      else tess.K))
-            res.append(g if ctx is None else result(g, dps))
+            pa, pb = R[a].dot(X[v]), R[b].dot(X[v])
+            res.append(_gap(kind, pa, pb, num, rk) if ctx is None
+                       else result(_gap(kind, pa, pb, num, rk), dps))
         # 3D output points
         if planar:
             out = cor.astype(float).copy()
@@ -347,8 +380,7 @@ def _place(tess, cos_omega, dps, states):
                 for idx in np.ndindex(out_mp.shape[:2]):
                     out_mp[idx][2] = ctx.zero
         else:
-            scale = 1 / num.sqrt(num.conv(tess.Kmp if (ctx is not None and hasattr(tess, "Kmp"))
-                                          else tess.K))
+            scale = 1 / rk
             out_mp = (cor * scale) if ctx is not None else None
             out = np.array((cor * scale).tolist(), dtype=float)
         if ctx is not None:

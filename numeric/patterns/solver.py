@@ -29,7 +29,7 @@ import scipy.sparse.linalg as spla
 
 from numeric.input.precision import result, to_ctx, working
 from numeric.patterns.errors import ConvergenceError
-from numeric.patterns.geodesic import Dual, DualLib, FloatLib, MpLib, slerp
+from numeric.patterns.geodesic import Dual, DualLib, FloatLib, MpLib, root_k, slerp
 
 __all__ = ["corners_gnomonic", "boundary_point", "boundary_coordinates", "equations",
            "residual", "jacobian", "solve", "newton", "polish"]
@@ -40,13 +40,20 @@ __all__ = ["corners_gnomonic", "boundary_point", "boundary_coordinates", "equati
 # ----------------------------------------------------------------------------------------
 def corners_gnomonic(m, K, rk, s):
     """Corners LB, RB, RU, LU of eq:supp-sp-BVC in gnomonic coordinates (``m`` = math or an
-    mpmath context).  theta_0 = s/2, sin(phi_0) = tan(theta_0): y/x = -+tan(phi_0),
-    z/x = -+tan(theta_0)/cos(phi_0); both equal tan(theta_0)/sqrt(1 - tan^2 theta_0)."""
+    mpmath context, ``rk = sqrt(|K|)``).  theta_0 = s/2, sin(phi_0) = tan(theta_0):
+    y/x = -+tan(phi_0), z/x = -+tan(theta_0)/cos(phi_0); both equal
+    tan(theta_0)/sqrt(1 - tan^2 theta_0).  On the hyperboloid (K < 0) the same square, four
+    geodesic sides of length ``s`` symmetric about both axes, has
+    ``r u = tanh(r s/2) / sqrt(1 + tanh^2(r s/2))`` (the continuation tan -> tanh)."""
     if K == 0:
         h = s / 2
         return {"LB": (-h, -h), "RB": (h, -h), "RU": (h, h), "LU": (-h, h)}
-    tan_th = m.tan(s * rk / 2)
-    u = tan_th / m.sqrt(1 - tan_th * tan_th) / rk
+    if K > 0:
+        tan_th = m.tan(s * rk / 2)
+        u = tan_th / m.sqrt(1 - tan_th * tan_th) / rk
+    else:
+        tanh_th = m.tanh(s * rk / 2)
+        u = tanh_th / m.sqrt(1 + tanh_th * tanh_th) / rk
     return {"LB": (-u, -u), "RB": (u, -u), "RU": (u, u), "LU": (-u, u)}
 
 
@@ -80,7 +87,7 @@ def boundary_coordinates(pat):
     """Float gnomonic coordinates ``(nv, 2)`` with the boundary vertices set (interior 0)."""
     L = pat.layout
     K = float(pat.K)
-    rk = math.sqrt(K)
+    rk = root_k(math, K)
     cor = corners_gnomonic(math, K, rk, float(pat.side))
     G = np.zeros((L.nv, 2))
     for v, p, q in L.boundary:
@@ -113,7 +120,7 @@ def residual(pat, G, K=None):
     """Residual ``X - slerp(F2, F1, t)`` of every equation, shape ``(n_eq, 2)``."""
     tgt, e2, e1, t = equations(pat)
     K = float(pat.K) if K is None else K
-    rk = math.sqrt(K)
+    rk = root_k(math, K)
     u, v = slerp(FloatLib, G[e2, 0], G[e2, 1], G[e1, 0], G[e1, 1], t, K, rk)
     return np.stack([G[tgt, 0] - u, G[tgt, 1] - v], axis=1)
 
@@ -123,7 +130,7 @@ def jacobian(pat, G, K=None):
     L = pat.layout
     tgt, e2, e1, t = equations(pat)
     K = float(pat.K) if K is None else K
-    rk = math.sqrt(K)
+    rk = root_k(math, K)
     n = len(t)
     eye = np.eye(4)
     dv = [Dual(G[e2, 0], np.tile(eye[0], (n, 1))), Dual(G[e2, 1], np.tile(eye[1], (n, 1))),
@@ -245,7 +252,7 @@ def polish(pat, dps, bar=None):
     with working(dps) as ctx:
         lib = MpLib(ctx)
         K = to_ctx(ctx, pat.K)
-        rk = ctx.sqrt(K)
+        rk = root_k(ctx, K)
         s = to_ctx(ctx, pat.side)
         cor = corners_gnomonic(ctx, K, rk, s)
         Gm = np.empty((L.nv, 2), dtype=object)

@@ -70,13 +70,17 @@ import numpy as np
 from numeric.input.precision import result, to_ctx, working
 from numeric.patterns import checks, solver
 from numeric.patterns.errors import InfeasiblePatternError, PatternError
-from numeric.patterns.geodesic import FloatLib, MpLib, geodesic_distance, to_point
+from numeric.patterns.geodesic import FloatLib, MpLib, geodesic_distance, root_k, to_point
 from numeric.patterns.inputs import (MAX_PANELS, MAX_SIDE, MIN_SIDE, dps_arg, exact_grid,
                                      exact_value, progress_arg, ratio_grid, real_arg, size_arg)
 from numeric.patterns.layout import Layout
 from numeric.patterns.progress import Progress
 
-__all__ = ["SquarePattern"]
+__all__ = ["SquarePattern", "MAX_HYPERBOLIC_SIDE"]
+
+#: largest side * sqrt(-K) of a pattern on the hyperboloid (K < 0): the Klein coordinates of
+#: its corners keep 1 + K (U^2 + V^2) >= 0.03, so float64 keeps its digits
+MAX_HYPERBOLIC_SIDE = 4.0
 
 
 class SquarePattern:
@@ -100,17 +104,21 @@ class SquarePattern:
         self.M, self.N = M, N
         self.dps = dps_arg(dps, PatternError)
         progress = progress_arg(progress, error=PatternError)
-        Kf = real_arg(K, "K", "[0, inf)", PatternError)
-        if Kf < 0:
-            raise PatternError(f"K must be a finite real number in [0, inf), got {Kf!r}")
-        allowed = f"[{MIN_SIDE:g}, {MAX_SIDE:g}] with side*sqrt(K) < pi/2"
-        sf = real_arg(side, "side", "(0, pi/(2 sqrt(K)))", PatternError)
+        Kf = real_arg(K, "K", "(-inf, inf)", PatternError)
+        allowed = (f"[{MIN_SIDE:g}, {MAX_SIDE:g}] with side*sqrt(K) < pi/2 (K > 0) or "
+                   f"side*sqrt(-K) <= {MAX_HYPERBOLIC_SIDE:g} (K < 0)")
+        sf = real_arg(side, "side", allowed, PatternError)
         if not MIN_SIDE <= sf <= MAX_SIDE:
             raise PatternError(f"side must be a real number in {allowed}, got {sf!r}")
         if Kf > 0 and not sf * math.sqrt(Kf) < math.pi / 2:
             raise PatternError(
                 f"side*sqrt(K) must be < pi/2 for the square of eq:supp-sp-BVC "
                 f"(phi_0 = arcsin(tan(s/2))), got {sf * math.sqrt(Kf)}")
+        if Kf < 0 and not sf * math.sqrt(-Kf) <= MAX_HYPERBOLIC_SIDE:
+            raise PatternError(
+                f"side*sqrt(-K) must be at most {MAX_HYPERBOLIC_SIDE:g} on the hyperboloid "
+                f"(K < 0: the square's corners approach the rim of the Klein disc), got "
+                f"{sf * math.sqrt(-Kf)}")
         self.K = Kf if isinstance(K, str) and self.dps is None else exact_value(K, "K",
                                                                                  PatternError)
         self.side = sf if isinstance(side, str) and self.dps is None else \
@@ -156,7 +164,9 @@ class SquarePattern:
 
         Corners eq:supp-sp-BVC on the sphere of radius ``1/sqrt(K)`` (side ``side``, i.e.
         angular side ``side*sqrt(K)``, must satisfy ``side*sqrt(K) < pi/2``); ``K = 0`` is the
-        plane square.  Boundary vertices eq:supp-sp-BV with uniform ``t`` by default, or
+        plane square; ``K < 0`` the square of geodesic sides ``side`` on the hyperboloid
+        (``side*sqrt(-K) <= 4``; module docstring of :mod:`numeric.patterns.geodesic`).
+        Boundary vertices eq:supp-sp-BV with uniform ``t`` by default, or
         ``boundary={"B": tB, "U": tU, "L": tL, "R": tR}`` (sequences ``0 = t_0 < ... < t_n =
         1`` of lengths M+1, M+1, N+1, N+1).  Cut ratios ``kb``, ``kd`` (scalars or ``(M-1,
         N-1)`` arrays, ``kd=None`` means ``kd = kb``) in (0, 1).  ``M, N``: integers from 2 to
@@ -331,7 +341,7 @@ class SquarePattern:
             K = float(self.K)
             G = self.G
             lt = float(geodesic_distance(FloatLib, G[f2, 0], G[f2, 1], G[f1, 0], G[f1, 1], K,
-                                         math.sqrt(K)))
+                                         root_k(math, K)))
             kb, kd = float(self.kb[p - 1, q - 1]), float(self.kd[p - 1, q - 1])
             b, d = kb * lt, kd * lt
             out = (lt - b, b, lt - d, d)
@@ -343,7 +353,7 @@ class SquarePattern:
                 K = to_ctx(ctx, self.K)
                 G = self.Gmp
                 c = [to_ctx(ctx, x) for x in (G[f2, 0], G[f2, 1], G[f1, 0], G[f1, 1])]
-                lt = geodesic_distance(MpLib(ctx), *c, K, ctx.sqrt(K))
+                lt = geodesic_distance(MpLib(ctx), *c, K, root_k(ctx, K))
                 kb = to_ctx(ctx, self.kb_exact[p - 1, q - 1])
                 kd = to_ctx(ctx, self.kd_exact[p - 1, q - 1])
                 b, d = kb * lt, kd * lt

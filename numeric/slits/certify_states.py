@@ -29,7 +29,9 @@ enclosed from the exact sides, t_r = c_r + 1 enclosed by an interval Newton test
   g(x) = x has at most two roots.  Once two roots are certified, the remaining part of the
   domain needs no exclusion; the certificate says so (``lemma``).  With
   ``use_lemma=False`` every remaining box is excluded by interval arithmetic (an
-  independent check of the lemma's conclusion).
+  independent check of the lemma's conclusion).  For K < 0 the lemma is false (lemma
+  ``hyperbolic``, step ``hyperbolic.not_convex``) and is never used: every box is excluded,
+  so any number of roots is certified.
 
 The result is a :class:`CertifiedStates` (a list of balls in x) with ``.certificate``: a dict
 with ``method``, ``precision_bits``, ``c_r`` (ball), ``roots`` (per root: ``x``, ``how``,
@@ -82,6 +84,8 @@ def certify_loop_states(loop, digits=30, use_lemma=True, max_boxes=MAX_BOXES):
     if loop.is_floppy:  # (Loop.compatible_states raises its FloppyLoopError first)
         raise ValueError("planar loop of parallelograms: g(x) = x for every x "
                               "(rigidly deployable, every state compatible)")
+    if float(loop.K) < 0:        # the lemma is false on the hyperboloid (hyperbolic.not_convex)
+        use_lemma = False
     prec = start_bits(digits)
     reason = ""
     for _ in range(MAX_DOUBLINGS + 1):

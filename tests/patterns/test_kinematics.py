@@ -228,9 +228,9 @@ def test_non_numbers_give_the_documented_errors(bad, shown):
     from numeric.patterns.design import DesignError, design
     from numeric.patterns.kinematics import DeploymentDomainError, deploy
     from numeric.patterns.pattern import PatternError, Tessellation
-    with pytest.raises(PatternError, match=r"side must be a finite real number in \(0, ") as e1:
+    with pytest.raises(PatternError, match=r"side must be a finite real number in \[1e-50, ") as e1:
         Tessellation.square(3, 3, bad, 1)
-    with pytest.raises(PatternError, match=r"K must be a finite real number in \[0, inf\)"):
+    with pytest.raises(PatternError, match=r"K must be a finite real number in \(-inf, inf\)"):
         Tessellation.square(3, 3, 0.3, bad)
     t = Tessellation.square(3, 3, 0.3, 1)
     with pytest.raises(DeploymentDomainError, match=r"cos\(omega\) must be a finite real number "

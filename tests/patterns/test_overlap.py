@@ -261,7 +261,8 @@ def test_energy_path_records_carry_overlap():
 
 
 @pytest.mark.parametrize("args, name", [
-    ((np.zeros((2, 3, 3)), 1), "corners"), ((np.zeros((2, 4, 3)), -1), "K"),
+    ((np.zeros((2, 3, 3)), 1), "corners"), ((np.zeros((2, 4, 3)), float("nan")), "K"),
+    ((np.array([square(0, 0), square(2, 0)]) + 5, -1), "hyperboloid"),
     (("abc", 1), "corners"), ((np.full((2, 4, 3), np.nan), 1), "corners"),
     ((np.array([square(0, 0), square(2, 0)]) + 5, 1), "sphere"),
     ((np.array([square(0, 0), square(0, 0) + [0, 0, 1]]), 0), "plane"),

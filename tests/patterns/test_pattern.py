@@ -191,7 +191,7 @@ def test_folded_panels_rejected():
         t._check_panels()
 
 
-@pytest.mark.parametrize("args", [(1, 3, 1.0, 1), (3, 3, -1.0, 1), (3, 3, 1.0, -1),
+@pytest.mark.parametrize("args", [(1, 3, 1.0, 1), (3, 3, -1.0, 1), (3, 3, 4.5, -1),
                                   (3, 3, 2.0, 1), (2.5, 3, 1.0, 1), (1001, 3, 1.0, 1),
                                   (3, 3, 1e-60, 0), (3, 3, 1e60, 0)])
 def test_bad_sizes(args):
