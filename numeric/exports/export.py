@@ -91,6 +91,10 @@ def validate_json(text, extensions=False):
             if K == 0:
                 if c[2] != 0.0:
                     raise ValueError("K = 0: corners must lie in the plane z = 0")
+            elif K < 0:
+                if abs((c[0] * c[0] - c[1] * c[1] - c[2] * c[2]) * -K - 1) > 1e-9 or c[0] <= 0:
+                    raise ValueError("corner not on the hyperboloid x^2 - y^2 - z^2 = 1/|K|, "
+                                     "x > 0")
             elif abs(math.sqrt(sum(v * v for v in c)) * math.sqrt(K) - 1) > 1e-9:
                 raise ValueError("corner not on the sphere of radius 1/sqrt(K)")
     return doc
@@ -110,11 +114,12 @@ def obj_text(corners, panel_ids):
 
 
 def _chart(pts, K):
-    """Gnomonic (right, up) coordinates ``(y/x, z/x)/sqrt(K)`` for K > 0 (the square faces
-    +x; geodesics are straight lines), ``(x, y)`` for K = 0."""
+    """Gnomonic (right, up) coordinates ``(y/x, z/x)/sqrt(|K|)`` for K != 0 (the square
+    faces +x; geodesics are straight lines: the Beltrami-Klein chart for K < 0), ``(x, y)``
+    for K = 0."""
     if K == 0:
         return pts[..., 0], pts[..., 1]
-    rk = math.sqrt(K)
+    rk = math.sqrt(abs(K))
     return pts[..., 1] / pts[..., 0] / rk, pts[..., 2] / pts[..., 0] / rk
 
 
@@ -137,10 +142,11 @@ def corners_arg(corners, name="corners"):
 
 
 def curvature_arg(K):
-    """The curvature ``K`` as a float >= 0 (numbers per the package's input rule)."""
-    k = real_input_float(K, "curvature K", "[0, inf)")
-    if np.ndim(k) != 0 or float(k) < 0:
-        raise ValueError(f"curvature K must be one real number >= 0, got {show_number(K)}")
+    """The curvature ``K`` as a finite float (numbers per the package's input rule; K < 0:
+    corners on the hyperboloid x^2 - y^2 - z^2 = 1/|K|, Minkowski coordinates)."""
+    k = real_input_float(K, "curvature K", "(-inf, inf)")
+    if np.ndim(k) != 0 or not math.isfinite(float(k)):
+        raise ValueError(f"curvature K must be one finite real number, got {show_number(K)}")
     return float(k)
 
 

@@ -72,7 +72,8 @@ MAX_FRAMES = 1000
 
 _LENGTH_UNIT = ("lengths in the units of K and side: the panels lie on the sphere of radius "
                 "1/sqrt(K) centred at the origin (K = 1: the unit is the sphere radius; "
-                "K = 0: the plane z = 0)")
+                "K = 0: the plane z = 0; K < 0: the hyperboloid x^2 - y^2 - z^2 = 1/|K|, x > 0, "
+                "in Minkowski coordinates)")
 _OUTSIDE = ("faces are counter-clockwise seen from outside: normals point away from the "
             "origin (K > 0) or along +z (K = 0)")
 _ASSIGNMENTS = {1.0: set("BMVFU"), 1.1: set("BMVFU"), 1.2: set("BMVFUCJ")}
@@ -434,6 +435,13 @@ def _check_geometry(coords, faces, K, where):
             k = int(np.nonzero(coords[:, 2])[0][0])
             raise ValueError(f"{where}vertices_coords[{k}]: K = 0, vertices must lie in the "
                              f"plane z = 0")
+    elif K < 0:
+        with np.errstate(all="ignore"):
+            q = (coords[:, 0] ** 2 - coords[:, 1] ** 2 - coords[:, 2] ** 2) * -K
+        bad = np.nonzero(~((np.abs(q - 1) <= 1e-9) & (coords[:, 0] > 0)))[0]
+        if len(bad):
+            raise ValueError(f"{where}vertices_coords[{int(bad[0])}] is not on the hyperboloid "
+                             f"x^2 - y^2 - z^2 = 1/|K| = {-1 / K!r}, x > 0")
     else:
         with np.errstate(all="ignore"):
             r = np.linalg.norm(coords, axis=1) * math.sqrt(K)
@@ -494,8 +502,8 @@ def _frames(doc):
     if not _is_real(spec) or float(spec) not in _ASSIGNMENTS:
         raise ValueError(f"file_spec must be one of 1, 1.1, 1.2, got {spec!r}")
     K = doc["sqk:K"]
-    if not _is_real(K) or K < 0:
-        raise ValueError(f"sqk:K must be a finite real number in [0, inf), got {K!r}")
+    if not _is_real(K):
+        raise ValueError(f"sqk:K must be a finite real number, got {K!r}")
     key = {k: v for k, v in doc.items() if not k.startswith("file_")}
     out = [(key, *_check_frame(key, float(K), float(spec), ""))]
     raw = doc.get("file_frames", [])

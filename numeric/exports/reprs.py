@@ -175,7 +175,8 @@ def slit_void_points(slit, x=None):
     middle of its domain), a ``(4, 3)`` float array: built from the side lengths and alpha
     alone (F2 at the pole, X1 at distance a along one direction, X2 at distance d at the angle
     alpha from it, F1 at distances b from X1 and c from X2 across the diagonal X1X2), on the
-    sphere of radius 1/sqrt(K) centred at the origin, or in the plane z = 0 (K = 0)."""
+    sphere of radius 1/sqrt(K) centred at the origin, on the hyperboloid x^2 - y^2 - z^2 =
+    1/|K| (K < 0, Minkowski coordinates), or in the plane z = 0 (K = 0)."""
     x = _slit_state(slit, x)
     a, b, c, d, K = (float(v) for v in slit.values())
     al = math.acos(max(-1.0, min(1.0, x)))
@@ -190,6 +191,8 @@ def slit_void_points(slit, x=None):
         side = np.sign(np.dot(F2 - X1, perp)) or 1.0
         F1 = X1 + s * e / L - side * h * perp
         return np.column_stack([np.array([F2, X1, F1, X2]), np.zeros(4)])
+    if K < 0:
+        return _hyperbolic_void_points(a, b, c, d, K, al)
     rk = math.sqrt(K)
     A, B, C, D = a * rk, b * rk, c * rk, d * rk
     F2 = np.array([0.0, 0.0, 1.0])
@@ -201,6 +204,25 @@ def slit_void_points(slit, x=None):
     cr = np.cross(X1, X2)
     mu = math.sqrt(max(1.0 - float(base @ base), 0.0) / float(cr @ cr))
     F1 = base - (np.sign(cr @ F2) or 1.0) * mu * cr   # across the great circle X1X2 from F2
+    return np.array([F2, X1, F1, X2]) / rk
+
+
+def _hyperbolic_void_points(a, b, c, d, K, al):
+    """The void of :func:`slit_void_points` on the hyperboloid x^2 - y^2 - z^2 = 1/|K| (K < 0,
+    Minkowski coordinates, form Q = diag(1, -1, -1)): F2 at (1, 0, 0)/r, the sides as
+    Minkowski products cosh(r side) of unit vectors."""
+    rk = math.sqrt(-K)
+    A, B, C, D = a * rk, b * rk, c * rk, d * rk
+    G = np.diag([1.0, -1.0, -1.0])
+    F2 = np.array([1.0, 0.0, 0.0])
+    X1 = np.array([math.cosh(A), math.sinh(A), 0.0])
+    X2 = np.array([math.cosh(D), math.sinh(D) * math.cos(al), math.sinh(D) * math.sin(al)])
+    g = float(X1 @ G @ X2)
+    l1, l2 = np.linalg.solve([[1.0, g], [g, 1.0]], [math.cosh(B), math.cosh(C)])
+    base = l1 * X1 + l2 * X2
+    nrm = G @ np.cross(X1, X2)                       # Q-orthogonal to X1 and X2 (spacelike)
+    mu = math.sqrt(max((1.0 - float(base @ G @ base)) / float(nrm @ G @ nrm), 0.0))
+    F1 = base - (np.sign(nrm @ G @ F2) or 1.0) * mu * nrm   # across the geodesic X1X2 from F2
     return np.array([F2, X1, F1, X2]) / rk
 
 
@@ -221,6 +243,8 @@ def slit_png(slit, x=None, size=4.0):
         R = 1 / math.sqrt(K)
         T = P / (P @ m)[:, None] * R
         uv = np.column_stack([T @ e1, T @ e2])
+    elif K < 0:  # Beltrami-Klein chart about F2 = (1, 0, 0)/r: geodesic sides are straight
+        uv = P[:, 1:] / P[:, :1] / math.sqrt(-K)
     else:
         uv = P[:, :2]
     uv = uv - uv.mean(axis=0)

@@ -75,6 +75,10 @@ def stl_triangles(corners, K, thickness=0.0):
     panel (module docstring)."""
     c = corners_arg(corners)
     K = curvature_arg(K)
+    if K < 0:
+        raise ValueError("K must be >= 0 for STL: the corners of a K < 0 pattern are Minkowski "
+                         "coordinates on the hyperboloid, which no rigid sheet in Euclidean "
+                         "space reproduces (use to_json, to_obj or to_fold)")
     t = thickness_arg(thickness, K)
     nrm = panel_normals(c, K)
     if t == 0:

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import ast
 import math
+from fractions import Fraction
 
 __all__ = ["ExpressionError", "parse_number", "parse_exact", "parse_list"]
 
@@ -59,7 +60,7 @@ def _walk(node, text, lib):
     if isinstance(node, ast.Constant) and type(node.value) in (int, float):
         if type(node.value) is float and not math.isfinite(node.value):
             raise ExpressionError(f"{text!r}: the literal is outside the float64 range")
-        return lib["num"](node.value, text)
+        return lib["num"](node.value, ast.get_source_segment(text, node) or repr(node.value))
     if isinstance(node, ast.Name) and node.id in _CONSTS:
         return lib[node.id]
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
@@ -117,7 +118,8 @@ def _float_value(tree, text):
 
 
 def parse_exact(text):
-    """Parse ``text`` into an exact SymPy number (decimal literals become Rationals).
+    """Parse ``text`` into an exact SymPy number (decimal literals become Rationals, with
+    every digit written).
 
     The expression is first evaluated in float64, so text whose intermediate values leave
     the float64 range is rejected at once (no huge exact integer is ever built).
@@ -127,8 +129,13 @@ def parse_exact(text):
     tree, text = _tree(text)
     _float_value(tree, text)
 
-    def num(v, _t):
-        return sp.Integer(v) if isinstance(v, int) else sp.Rational(repr(v))
+    def num(v, literal):
+        # the literal as written: "0.1234567890123456789" keeps all its digits (the float
+        # value v has 17 of them)
+        if isinstance(v, int):
+            return sp.Integer(v)
+        q = Fraction(literal)
+        return sp.Rational(q.numerator, q.denominator)
 
     def power(base, exponent):
         # an exact power with a huge exponent (``(1+10**-20)**(10**20)``) would build a huge

@@ -96,7 +96,9 @@ def compatible_states(tess, dps=None, n_grid=64, tol=None, certify=False, digits
     ``dps``: angles from cosines near the compact states carry half the digits).  Raises
     :class:`FloppyTessellationError` when h vanishes identically (strips, K = 0
     parallelograms) and :class:`IncompatibleCountError` for a count other than 1 or 2 with
-    the default ``tol`` (a ``ValueError`` naming ``tol`` for a given one).  ``n_grid``: an
+    the default ``tol`` (a ``ValueError`` naming ``tol`` for a given one).  On the hyperbolic
+    plane (K < 0) Theorem 1 has no proof (lemma ``hyperbolic``) and every sign change of h
+    on the grid is solved: any number of states >= 1 is returned.  ``n_grid``: an
     integer from 2 to 10000; ``dps`` at most the pattern's.
     """
     from scipy.optimize import brentq
@@ -178,12 +180,13 @@ def compatible_states(tess, dps=None, n_grid=64, tol=None, certify=False, digits
             continue
         if float(cfg.max_residual) <= tol:
             out.append(xv)
-    if not 1 <= len(out) <= 2 and user_tol:
+    top = 2 if float(tess.K) >= 0 else len(out)   # K < 0: no Theorem 1 (lemma hyperbolic)
+    if not 1 <= len(out) <= top and user_tol:
         raise ValueError(
             f"tol = {tol:g}: found {len(out)} compatible states; tol must lie between the "
             f"accuracy of the hinge gaps (about 1e-15 * side in float64) and the gaps away "
             f"from the compatible states")
-    if not 1 <= len(out) <= 2:
+    if not 1 <= len(out) <= top:
         raise IncompatibleCountError(
             f"found {len(out)} compatible states {[float(x) for x in out]} (candidates "
             f"{cands}); Theorem 1 allows 1 or 2")

@@ -169,8 +169,8 @@ def _basis(d):
 
 
 def _surface(tess, all_points):
-    """The sphere |y| = 1/sqrt(K) as a cap just larger than the shell (K > 0), or the part of
-    the plane z = 0 under the shell (K = 0): ``(x, y, z, normal)`` grids and the outward
+    """The sphere |y| = 1/sqrt(K) as a cap just larger than the shell (K > 0), the part of the
+    hyperboloid under it (K < 0), or the part of the plane z = 0 under the shell (K = 0): ``(x, y, z, normal)`` grids and the outward
     normal at the shell."""
     K = float(tess.K)
     if K == 0:
@@ -178,6 +178,13 @@ def _surface(tess, all_points):
         pad = 0.08 * max(float(np.max(hi - lo)), 1e-12)
         X, Y = np.meshgrid([lo[0] - pad, hi[0] + pad], [lo[1] - pad, hi[1] + pad])
         return X, Y, np.zeros_like(X), np.array([0.0, 0.0, 1.0])
+    if K < 0:   # the sheet x = sqrt(1/|K| + y^2 + z^2) over the shell (Minkowski coordinates)
+        lo, hi = all_points[:, 1:].min(axis=0), all_points[:, 1:].max(axis=0)
+        pad = 0.08 * max(float(np.max(hi - lo)), 1e-12)
+        Y, Z = np.meshgrid(np.linspace(lo[0] - pad, hi[0] + pad, 25),
+                           np.linspace(lo[1] - pad, hi[1] + pad, 25))
+        d = all_points.mean(axis=0)
+        return np.sqrt(-1.0 / K + Y * Y + Z * Z), Y, Z, d / np.linalg.norm(d)
     R = 1.0 / math.sqrt(K)
     d = all_points.mean(axis=0)
     d = d / np.linalg.norm(d) if np.linalg.norm(d) > 0 else np.array([1.0, 0.0, 0.0])

@@ -352,6 +352,12 @@ class Loop:
         increasing rho(t) = (1 + g)/(1 + x) = 1 (no cancellation near -1), solved by
         bracketed Newton in float64 and polished in mpmath at ``dps`` (+ guard) digits.
         Moebius loops (K > 0): exactly [-1, 1] (eq:sp-para-loop).
+
+        K < 0: the convexity lemma fails (lemma ``hyperbolic``), so the roots of rho(t) = 1
+        are searched on the whole domain: sign changes of rho - 1 on :data:`SAMPLES` points
+        of [0, t_r] (and a root at t_r), each bracket solved by Brent's method (float64) and
+        polished by a bracketing solver at ``dps`` digits.  A double root (rho - 1 touching
+        0) has no sign change and is not found; ``certify=True`` decides every case.
         """
         dps = _dps(dps)
         if not isinstance(certify, bool):
@@ -363,6 +369,8 @@ class Loop:
             from numeric.slits.certify_states import certify_loop_states
 
             return certify_loop_states(self, digits, use_lemma)
+        if float(self.K) < 0:
+            return self._sampled_states(dps)
         if dps is None:
             if self.is_mobius:
                 return [-1.0, 1.0]
@@ -397,6 +405,35 @@ class Loop:
                                   ctx.zero, tr, tol, ctx=ctx, x0=guess)
             return states + [result(ts - 1, dps)]
 
+    def _sampled_states(self, dps):
+        """Roots of rho(t) = 1 from sign changes on a grid (K < 0; see compatible_states)."""
+        from scipy.optimize import brentq
+
+        bk, cfs = FLOAT64_SCALAR, self._cf_float
+        tr = self._cr_float() + 1.0
+        ts = np.linspace(0.0, tr, SAMPLES + 1)
+        hs = [_k.chain_rho(bk, cfs, float(t)) - 1.0 for t in ts]
+        h = lambda t: _k.chain_rho(bk, cfs, t) - 1.0
+        brackets = [(ts[i - 1], ts[i]) for i in range(2, SAMPLES + 1)
+                    if hs[i - 1] * hs[i] < 0]
+        if hs[0] * hs[1] < 0:
+            brackets.insert(0, (ts[0], ts[1]))
+        roots = [brentq(h, a, b, xtol=1e-17, rtol=1e-15, maxiter=200) for a, b in brackets]
+        end = abs(hs[-1]) < 1e-12
+        if dps is None:
+            return [-1.0] + [float(t) - 1.0 for t in roots] + ([tr - 1.0] if end else [])
+        with working(dps) as ctx:
+            bm, cm = mp_backend(ctx), self._coeffs(ctx)
+            trm = self._cr_ctx(ctx, dps) + 1
+            hm = lambda t: _k.chain_rho(bm, cm, t) - 1
+            out = [result(-ctx.one, dps)]
+            for a, b in brackets:
+                a, b = ctx.mpf(a), ctx.mpf(min(b, tr))
+                out.append(result(ctx.findroot(hm, (a, b), solver="anderson") - 1, dps))
+            if end:
+                out.append(result(trm - 1, dps))
+            return out
+
     def _float_states(self):
         """Float64 compatible states and whether the float decision is ambiguous (g'(-1),
         rho(t_r) within 1e-10 of 1, or a root within 1e-9 of c_r)."""
@@ -412,6 +449,10 @@ class Loop:
             return states, amb
         ts = solve_increasing(lambda t: _shift(_k.chain_rho(bk, cfs, t, True)), 0.0, tr, 4e-16)
         return states + [float(ts) - 1.0], amb or tr - ts < 1e-9 * tr
+
+
+#: grid points of the root search on hyperbolic loops (K < 0)
+SAMPLES = 400
 
 
 def _shift(pair):

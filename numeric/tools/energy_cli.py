@@ -44,8 +44,9 @@ def build_parser(prog="sqk energy"):
                    help="panel rows, 2 to 500 (single-spring: 3; --design: >= 3)")
     p.add_argument("--side", type=real(0, None, lo_open=True), default="pi/3",
                    help="side length of the square, > 0 with side*sqrt(K) < pi/2")
-    p.add_argument("--K", type=real_list(0, 1e12), default="1",
-                   help="Gaussian curvature(s) >= 0, comma-separated: one curve each")
+    p.add_argument("--K", type=real_list(-1e12, 1e12), default="1",
+                   help="Gaussian curvature(s), comma-separated: one curve each (K < 0: the "
+                        "hyperbolic plane, multispring model)")
     p.add_argument("--kb", type=real_list(0, 1, True, True), default="0.4",
                    help="cut ratio(s) k^b in (0, 1): one number or (M-1)(N-1) comma-separated "
                         "(row by row, as for sqk pattern)")

@@ -58,7 +58,8 @@ def add_pattern_arguments(p, lo=2, why="M*N <= 250000"):
                    help=f"rows of panels, {lo} to 500")
     p.add_argument("--side", required=True, type=real(0, None, lo_open=True),
                    help="side length of the square, > 0 with side*sqrt(K) < pi/2, e.g. pi/3")
-    p.add_argument("--K", default="1", type=real(0, 1e12), help="Gaussian curvature, >= 0")
+    p.add_argument("--K", default="1", type=real(-1e12, 1e12),
+                   help="Gaussian curvature (K < 0: the hyperbolic plane, side*sqrt(-K) <= 4)")
     p.add_argument("--kb", default="0.5", type=real_list(0, 1, True, True),
                    help="cut ratio(s) k^b in (0, 1): one number or (M-1)(N-1) comma-separated")
     p.add_argument("--kd", default=None, type=real_list(0, 1, True, True),

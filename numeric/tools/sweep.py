@@ -165,11 +165,11 @@ def _axis(values, name, allowed, lo, hi, lo_open, hi_open):
 def grid_points(kbs, kds, Ks, sides):
     """The grid ``(kb, kd, K, side)`` as a list of float tuples in grid order: ``side``
     outermost, then ``K``, ``kb``, ``kd`` fastest.  ``kbs``, ``kds`` in (0, 1), ``Ks`` in
-    [0, 1e12], ``sides`` in (0, 1e50] (numbers per the input rule; repeated values count
-    once); at most :data:`MAX_POINTS` points."""
+    [-1e12, 1e12] (K < 0: the hyperbolic plane), ``sides`` in (0, 1e50] (numbers per the
+    input rule; repeated values count once); at most :data:`MAX_POINTS` points."""
     kbs = _axis(kbs, "kbs", "(0, 1)", 0.0, 1.0, True, True)
     kds = _axis(kds, "kds", "(0, 1)", 0.0, 1.0, True, True)
-    Ks = _axis(Ks, "Ks", "[0, 1e12]", 0.0, 1e12, False, False)
+    Ks = _axis(Ks, "Ks", "[-1e12, 1e12]", -1e12, 1e12, False, False)
     sides = _axis(sides, "sides", "(0, 1e50]", 0.0, 1e50, True, False)
     n = len(kbs) * len(kds) * len(Ks) * len(sides)
     if n > MAX_POINTS:
@@ -305,7 +305,7 @@ def sweep_states(M, N, kbs, kds, Ks, sides, out, workers=2, scheduler=None, prog
         if store.todo:
             with _client(workers, scheduler) as client:
                 bar = progress_bar(len(store.todo), "sweep", quiet=not progress, unit="pt")
-                _run_on(client, M, N, store, bar, on_result)
+                _run_on(client, store, bar, on_result, _state_points, M, N)
     finally:
         store.close()
         if bar is not None:
@@ -399,10 +399,10 @@ def _client(workers, scheduler):
         cluster.close()
 
 
-def _run_on(client, M, N, store, bar, on_result):
+def _run_on(client, store, bar, on_result, task, *args):
     """Submit the points still to do in chunks of at most :data:`MAX_CHUNK` (at least 8
-    chunks per worker thread; a window of them in flight) and store the records of each
-    chunk as it completes."""
+    chunks per worker thread; a window of them in flight) as ``task(*args, chunk,
+    pin=True)`` and store the records of each chunk as it completes."""
     from concurrent.futures import CancelledError
 
     from distributed import as_completed
@@ -420,7 +420,7 @@ def _run_on(client, M, N, store, bar, on_result):
     def submit_next():
         chunk = next(pending, None)
         if chunk is not None:
-            done.add(client.submit(_state_points, M, N, chunk, pin=True))
+            done.add(client.submit(task, *args, chunk, pin=True))
 
     for _ in range(4 * nthreads + 4):
         submit_next()
@@ -467,7 +467,8 @@ _DESCRIPTION = (
 
 
 def build_parser(prog="sqk sweep"):
-    """The argument parser of ``sqk sweep`` (sub-command ``states``)."""
+    """The argument parser of ``sqk sweep`` (sub-commands ``states`` and ``search``,
+    :mod:`numeric.tools.sweep_search`)."""
     top = Parser(prog, "Sweeps over grids of patterns, on a local dask cluster or an existing "
                  "one.", ())
     sub = top.add_subparsers(dest="what", metavar="SWEEP", required=True)
@@ -480,8 +481,9 @@ def build_parser(prog="sqk sweep"):
                    help="cut ratios k^b in (0, 1): LO:HI:N, a comma list or a number")
     p.add_argument("--kd", required=True, type=_grid_type(0, 1, True, True, "a cut ratio"),
                    help="cut ratios k^d in (0, 1), like --kb")
-    p.add_argument("--K", type=_grid_type(0, 1e12, what="a curvature"), default="1",
-                   help="Gaussian curvature(s) in [0, 1e12], like --kb")
+    p.add_argument("--K", type=_grid_type(-1e12, 1e12, what="a curvature"), default="1",
+                   help="Gaussian curvature(s) in [-1e12, 1e12], like --kb (K < 0: the "
+                        "hyperbolic plane, any number of states)")
     p.add_argument("--side", type=_grid_type(0, 1e50, lo_open=True, what="a side"),
                    default="pi/3", help="side(s) of the square, > 0 with side*sqrt(K) < pi/2, "
                                         "like --kb")
@@ -496,6 +498,9 @@ def build_parser(prog="sqk sweep"):
     p.add_argument("--png", type=output_path, metavar="FILE",
                    help="map of the number of states and of the second state over (kb, kd)")
     add_quiet(p)
+    from numeric.tools.sweep_search import add_parser
+
+    add_parser(sub)
     return top
 
 
@@ -529,6 +534,10 @@ def _summary(out, res):
 
 
 def _run(args, prog):
+    if args.what == "search":
+        from numeric.tools.sweep_search import run
+
+        return run(args, prog)
     _check(args)
     workers = 2 if args.workers is None else args.workers
     try:

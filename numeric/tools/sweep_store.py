@@ -29,7 +29,7 @@ def point_key(rec):
             float(rec["side"]) + 0.0)
 
 
-def read_records(path, M=None, N=None):
+def read_records(path, M=None, N=None, valid=valid_record, what="a sweep record"):
     """The records of a sweep file (one JSON object per line) as ``(records, good_bytes)``:
     ``good_bytes`` is the length of the file up to its last complete record (a torn last
     line, from an interrupted write, is not counted).  Raises ``ValueError`` naming the file
@@ -58,12 +58,12 @@ def read_records(path, M=None, N=None):
                 rec = json.loads(line)
             except (ValueError, UnicodeDecodeError):
                 rec = None
-            if not valid_record(rec):
+            if not valid(rec):
                 if last:  # torn write at the end: dropped, recomputed
                     break
-                raise ValueError(f"out: {path!r} line {lineno} is not a sweep record "
-                                 f"(expected JSON with {', '.join(RECORD_FIELDS)}); choose "
-                                 f"another file")
+                fields = ", ".join(RECORD_FIELDS) if valid is valid_record else what
+                raise ValueError(f"out: {path!r} line {lineno} is not {what} "
+                                 f"(expected JSON with {fields}); choose another file")
             for name, want in (("M", M), ("N", N)):
                 if want is not None and name in rec and rec[name] != want:
                     raise ValueError(f"out: {path!r} holds a sweep of {rec.get('M')} x "
@@ -76,14 +76,18 @@ def read_records(path, M=None, N=None):
 
 class Store:
     """The records of one sweep: those already in the file, and new ones appended (and
-    flushed) one JSON line each; :meth:`finish` rewrites the file in grid order."""
+    flushed) one JSON line each; :meth:`finish` rewrites the file in grid order.  ``key``
+    maps a record to its point (default :func:`point_key`), ``valid`` tells records of this
+    kind of sweep (default :func:`valid_record`)."""
 
-    def __init__(self, path, M, N, points):
+    def __init__(self, path, M, N, points, key=point_key, valid=valid_record,
+                 what="a sweep record"):
         self.path, self.M, self.N, self.points = path, M, N, points
+        self.key = key
         self.have = {}
-        recs, good = read_records(path, M, N)
+        recs, good = read_records(path, M, N, valid, what)
         for rec in recs:
-            self.have.setdefault(point_key(rec), rec)
+            self.have.setdefault(key(rec), rec)
         self.reused = sum(1 for p in points if p in self.have)
         self.todo = [p for p in points if p not in self.have]
         self.computed = 0
@@ -98,9 +102,9 @@ class Store:
                     self.fh.write(b"\n")
 
     def add(self, rec):
-        if point_key(rec) in self.have:   # a point computed twice (a resubmitted task)
+        if self.key(rec) in self.have:    # a point computed twice (a resubmitted task)
             return False
-        self.have[point_key(rec)] = rec
+        self.have[self.key(rec)] = rec
         self.computed += 1
         if self.fh is not None:
             self.fh.write((json.dumps(rec) + "\n").encode())
@@ -119,7 +123,7 @@ class Store:
         if self.path is not None:
             inside = set(self.points)
             extra = sorted((k for k in self.have if k not in inside),
-                           key=lambda k: (k[3], k[2], k[0], k[1]))
+                           key=lambda k: (k[3], k[2], k[0], k[1]) if len(k) == 4 else k)
             _atomic_write(self.path, grid + [self.have[k] for k in extra])
         return SweepResult(grid, self.computed, self.reused)
 

@@ -132,7 +132,7 @@ def test_bad_plot_input(tmp_path):
     t = pattern(3)
     c = t.corners()
     cases = [dict(view="side"), dict(corners=c[:, :3]), dict(corners=np.full_like(c, np.nan)),
-             dict(corners="abc"), dict(K=-1), dict(K="nan"), dict(K=None),
+             dict(corners="abc"), dict(K=[1, 2]), dict(K="nan"), dict(K=None),
              dict(path=str(tmp_path / "missing" / "a.png")), dict(path=3)]
     for kw in cases:
         args = dict(corners=c, K=1, path=str(tmp_path / "a.png"), view="3d") | kw

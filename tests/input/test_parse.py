@@ -43,3 +43,15 @@ def test_list():
     assert parse_list("-1, -0.5, pi/4") == [-1.0, -0.5, pytest.approx(math.pi / 4)]
     with pytest.raises(ValueError):
         parse_list(" , ")
+
+
+def test_long_decimals_keep_every_digit():
+    """A decimal literal is the rational it writes (the float64 value has only 17 digits):
+    the independent reference is the decimal string itself, as a Fraction."""
+    from fractions import Fraction
+
+    text = "0.111352108950473450845565427641"
+    v = parse_exact(text)
+    assert Fraction(int(v.p), int(v.q)) == Fraction(text)
+    assert parse_exact("-3.25e-2") == sp.Rational(-13, 400)
+    assert parse_exact("1/3 + 0.1") == sp.Rational(13, 30)

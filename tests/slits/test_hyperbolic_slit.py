@@ -107,3 +107,37 @@ def test_negative_k_is_accepted_and_named_in_errors():
         Slit(-0.5, 0.6, 0.7, 0.4, K=-1)
     assert Slit(0.5, 0.6, 0.7, 0.4, K=-1).hyperbolic
     assert not Slit(0.5, 0.6, 0.7, 0.4, K=1).hyperbolic
+
+
+#: a loop of four K = -1/2 slits with three compatible states, from a random search of loops
+#: (sides (a, b, c), d = a + b - c); its states are checked against the hyperboloid chain
+THREE_STATE_SIDES = [(0.72384, 0.55975, 0.72421), (0.55458, 0.99900, 1.14859),
+                     (0.92838, 0.94726, 0.56240), (0.20968, 1.03355, 0.62035)]
+
+
+def _reference_mismatch(loop, x, dps=40):
+    """g(x) - x from the hyperboloid construction, slit after slit (no closed form)."""
+    with working(dps + 10) as ctx:
+        y = ctx.mpf(x)
+        for s in loop.slits[::-1]:
+            y = ctx.mpf(hyperbolic_gbar(*s.values(dps + 10)[:4], s.K, -y, dps=dps + 5))
+        return y - ctx.mpf(x)
+
+
+def test_hyperbolic_loop_has_three_states_found_and_certified():
+    """K < 0: no convexity shortcut.  The grid search finds three states, the mpmath polish
+    and the certified balls (every other box excluded, no lemma) agree with it, and at each
+    state the hyperboloid chain gives g(x) = x (40 digits) with a sign change across it."""
+    loop = Loop([Slit(a, b, c, a + b - c, K=-0.5) for a, b, c in THREE_STATE_SIDES])
+    fl = loop.compatible_states()
+    mp30 = loop.compatible_states(dps=30)
+    cert = loop.compatible_states(certify=True, digits=25)
+    assert len(fl) == len(mp30) == len(cert) == 3
+    assert cert.certificate["lemma"] is None and cert.certificate["boxes"]
+    for f, m, c in zip(fl, mp30, cert):
+        assert abs(f - float(m)) < 1e-13
+        assert c.contains(mpmath.mpf(m)) or abs(float(c.mid()) - float(m)) < 1e-28
+    for m in mp30[1:]:
+        assert abs(_reference_mismatch(loop, m)) < 1e-27
+        d = mpmath.mpf("1e-6")
+        assert _reference_mismatch(loop, m - d) * _reference_mismatch(loop, m + d) < 0

@@ -114,7 +114,7 @@ def test_conflicting_options(extra, tmp_path, capsys, monkeypatch):
 
 
 @pytest.mark.parametrize("kw", [dict(M=2), dict(M=True), dict(N=3.5), dict(kbs=[1.5]),
-                                dict(kbs=[]), dict(kds="nan"), dict(Ks=[-1]),
+                                dict(kbs=[]), dict(kds="nan"), dict(Ks=[-1e13]),
                                 dict(sides=[0]), dict(workers=-1), dict(workers=True),
                                 dict(scheduler=""), dict(scheduler="tcp://a b"),
                                 dict(progress="yes"), dict(out=3), dict(on_result=5)])
