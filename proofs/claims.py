@@ -467,13 +467,13 @@ def _area_claims(sp, k, c):
 
 
 def _hyperbolic_claims(sp, k, c):
-    eq, lt, gt = c["eq"], c["lt"], c["gt"]
-    K = sp.Symbol("K", real=True)
-    x = c["x"]
-    a, b, cc, d = sp.symbols("a b c d", positive=True)
-    g = sp.Function("gbar")
-    ddg = sp.Derivative(g(x, K), x, 2)
-    R = sp.Rational
+    from sqk_symbolic import hyperbolic as H
+
+    eq, lt, gt, le, x, ch, sh, R, P = (c["eq"], c["lt"], c["gt"], c["le"], c["x"], sp.cosh, sp.sinh,
+                                       sp.Rational, H.printed_h())
+    K, (a, b, cc, d), g = sp.Symbol("K", real=True), sp.symbols("a b c d", positive=True), sp.Function("gbar")
+    ddg, al, be, ga, A, B = (sp.Derivative(g(x, K), x, 2), *sp.symbols("alpha beta gamma A B", positive=True))
+    lam, g1, d2, ab = (a + b) * sp.sqrt(-K), sp.Derivative(g(x), x), sp.Derivative(g(x), x, 2), a + b
     return {
         "hyperbolic.continuity": (eq(sp.Limit(g(x, K), K, 0, "-"), g(x, 0)),
                                   eq(sp.Limit(g(x, K), K, 0, "+"), g(x, 0))),
@@ -482,6 +482,20 @@ def _hyperbolic_claims(sp, k, c):
         "hyperbolic.not_convex": (lt(sp.Subs(ddg, (x, K), (R(1, 5), -1)), 0),
                                   gt(sp.Subs(ddg, (x, K), (R(1, 5), R(-1, 10))), 0)),
         "hyperbolic.share": lt(sp.Subs(ddg, K, -1), 0),
+        "hyperbolic.laws": (eq(ch(cc), ch(a) * ch(b) - sh(a) * sh(b) * sp.cos(ga)),
+                            eq(sp.sin(al) / sh(a), sp.sin(be) / sh(b)),
+                            eq(sp.cos(ga), -sp.cos(al) * sp.cos(be) + sp.sin(al) * sp.sin(be) * ch(cc))),
+        "hyperbolic.chain": (eq(g1, P["eq:supp-sp-dg"]), eq(d2, P["eq:kgbar"] * P["eq:supp-sp-ddg-bracket"])),
+        "hyperbolic.substitution": (eq(A, sp.I * H.Ah), eq(sp.sin(A), sp.I * sh(H.Ah)), eq(sp.cos(A), ch(H.Ah))),
+        "hyperbolic.reference": eq(sp.Function("gbar_closed")(x, K), sp.Function("gbar_hyperboloid")(x, K)),
+        "hyperbolic.mobius": (eq(g(x), H.mobius_printed(x, ch(A), sh(A), ch(B), sh(B))), lt(d2, 0)),
+        "hyperbolic.sufficient": sp.Implies(sp.And(lt(lam, 1), le(lam * ab, sp.Abs(a - cc)), eq(ab, cc + d)),
+                                            gt(d2, 0)),
+        "hyperbolic.sufficient_box": sp.Implies(sp.And(eq(5 * a, ab), eq(5 * cc, 3 * ab), eq(ab, cc + d),
+                                                       le(lam, R(2, 5)), le(sp.Abs(x), R(1, 2))), gt(d2, 0)),
+        **{s: eq(sp.Function("n_states")(sp.Symbol("P_star")), 3)
+           for s in ("hyperbolic.three_states", "hyperbolic.three_states_pattern")},
+        "hyperbolic.state_count": eq(sp.Function("max_states_found")(K), 3),
     }
 
 

@@ -167,7 +167,7 @@ def registry():
     pd12 = PP.s1 * PP.c2 - PP.c1 * PP.s2
     VOID, SPR, AREA = "sqk_symbolic.void", "sqk_symbolic.spring", "sqk_symbolic.area"
     TF, MOB, PL = "sqk_symbolic.ellipse_tf", "sqk_symbolic.mobius", "sqk_symbolic.planar"
-    HYP = "proofs.hyperbolic"
+    HYP, HS = "proofs.hyperbolic", "sqk_symbolic.hyperbolic"
 
     def pr(key, change):
         return set_item(VOID, "PRINTED", key, change)
@@ -348,6 +348,22 @@ def registry():
          set_attr(HYP, "WITNESS", lambda w: dict(w, d=Fraction(1, 2)))),
         ("hyperbolic.not_convex", "witness curvature K = -1 -> -1/10 (gbar'' > 0 there)",
          set_attr(HYP, "WITNESS", lambda w: dict(w, K=Fraction(-1, 10)))),
+        ("hyperbolic.laws", "hyperbolic side law: sign of sinh a sinh b cos(gamma) flipped",
+         set_attr(HS, "laws_printed", _wrap_tuple(0, lambda t, ta, tb, tc, al, be, ga, s:
+                                                  t + 2 * sp.sinh(ta * s) * sp.sinh(tb * s) * cos(ga)))),
+        ("hyperbolic.chain", "hyperbolic gbar' template (eq:supp-sp-dg, sinh form): sign flipped",
+         set_attr(HS, "hyperbolic_forms", _wrap_dict(gbar_prime=lambda v: -v))),
+        ("hyperbolic.substitution", "sigma: W -> +W_h (the other branch of sqrt(G2h))",
+         set_attr(HS, "sigma", lambda orig: lambda e: orig(e).xreplace(
+             {importlib.import_module(HS).Wh: -importlib.import_module(HS).Wh}))),
+        ("hyperbolic.mobius", "Moebius form: numerator sinh A sinh B - x (..) -> -sinh A sinh B - x (..)",
+         set_attr(HS, "mobius_printed", lambda orig: lambda x_, ca_, sa_, cb_, sb_:
+                  (-sa_ * sb_ - x_ * (1 + ca_ * cb_)) / ((1 + ca_ * cb_) - x_ * sa_ * sb_))),
+        ("hyperbolic.sufficient_box", "shape 1 : 4 : 3 : 2 -> 1 : 3 : 1 : 3 (a = c, gbar'' < 0 there)",
+         set_attr(HYP, "BOX_SHAPE", lambda v: (Fraction(1, 4), Fraction(3, 4), Fraction(1, 4),
+                                               Fraction(3, 4)))),
+        ("hyperbolic.three_states", "pattern P*: side 11/3 -> 3 (two states: -1, -0.956)",
+         set_attr("proofs.hyperbolic_states", "STAR", lambda w: dict(w, side=Fraction(3)))),
     ]
     return [Mutant(*row) for row in m]
 

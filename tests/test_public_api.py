@@ -52,6 +52,7 @@ def _call(name):
     """(function, valid keyword arguments) of each public entry point."""
     import numeric
     import numeric.slits.reference_hyperbolic
+    import numeric.tools.sweep_search
     import sqk_symbolic as S
 
     table = {
@@ -84,6 +85,10 @@ def _call(name):
             dict(omega_star=math.pi / 2, circle=0.5, maxiter=2)),
         "mobility": (lambda joints, cos_omega: _tess().mobility(joints, cos_omega=cos_omega),
                      dict(joints=[0, 4], cos_omega=None)),
+        "zero_energy_path": (lambda joints, steps: _tess().zero_energy_path(joints, steps=steps),
+                             dict(joints=[0, 4, 8, 10], steps=8)),
+        "search_states": (lambda n, seed, K: numeric.tools.sweep_search.search_states(
+            n, seed=seed, K=K, workers=0, progress=False), dict(n=2, seed=0, K=-1.0)),
         "hyperbolic_gbar": (numeric.slits.reference_hyperbolic.hyperbolic_gbar,
                             dict(a=0.5, b=0.6, c=0.7, d=0.4, K=-1, x=0.2, dps=20)),
         "enclose_hyperbolic_gbar": (numeric.slits.reference_hyperbolic.enclose_hyperbolic_gbar,
@@ -108,7 +113,7 @@ NAMES = ["Slit", "Slit.gbar", "Slit.gbar_prime", "Slit.gbar_second", "Slit.angle
          "mobius_loop", "single_spring_energy", "Tessellation.square", "deploy", "design",
          "design_shape", "compatible_states", "energy_path", "gbar", "gbar_prime", "gbar_second",
          "loop_function", "sym_mobius_loop", "mobility", "hyperbolic_gbar",
-         "enclose_hyperbolic_gbar"]
+         "enclose_hyperbolic_gbar", "zero_energy_path", "search_states"]
 
 
 def _valid(result, symbolic_ok, depth=0):

@@ -23,14 +23,15 @@ import numpy as np
 
 from numeric.patterns.shape_audit import corners_arg
 
-__all__ = ["mobility_of", "JOINTS"]
+__all__ = ["mobility_of", "joint_kinds", "JOINTS"]
 
 JOINTS = ("revolute", "spherical")
 
 
-def _joints_arg(joints, n_hinges):
-    """List of joint types per hinge from None (all revolute), a mapping {hinge index: type}
-    or a collection of hinge indices made spherical."""
+def joint_kinds(joints, n_hinges):
+    """The joint type of each of ``n_hinges`` hinges (a list of "revolute" / "spherical") from
+    None (all revolute), a mapping {hinge index: type} or a collection of hinge indices made
+    spherical; ValueError for anything else."""
     out = ["revolute"] * n_hinges
     if joints is None:
         return out
@@ -78,7 +79,7 @@ def mobility_of(corners, hinges, joints=None, K=1.0, tol=1e-9, gap_tol=1e-9):
         raise ValueError(f"mobility_of uses a dense rank (6 P unknowns); P must be at most 400, "
                          f"got {P}")
     H = list(hinges)
-    kinds = _joints_arg(joints, len(H))
+    kinds = joint_kinds(joints, len(H))
     if not (isinstance(K, (int, float, np.floating, np.integer)) and math.isfinite(K) and K >= 0):
         raise ValueError(f"K must be a finite number >= 0, got {K!r}")
     edges = np.linalg.norm(np.roll(C, -1, axis=1) - C, axis=2)

@@ -3,9 +3,9 @@
 :func:`overlap` is the largest penetration depth between any two panels of a configuration
 (0 when no two panels overlap).  Panels are geodesic quadrilaterals on the sphere of
 curvature ``K > 0`` (radius ``R = 1/sqrt(K)``, centred at the origin), geodesic quadrilaterals
-on the hyperboloid ``x^2 - y^2 - z^2 = 1/|K|`` (``K < 0``; :func:`_pair_depths_hyperbolic`)
-or plane quadrilaterals (``K = 0``), given by their corners ``(P, 4, 3)`` in order around each panel (the layout of
-``Configuration.corners`` and of ``tess.corners()``).
+on the hyperboloid ``x^2 - y^2 - z^2 = 1/|K|`` (``K < 0``; :func:`_pair_depths_hyperbolic`) or
+plane quadrilaterals (``K = 0``), given by their corners ``(P, 4, 3)`` in order around each
+panel (the layout of ``Configuration.corners`` and of ``tess.corners()``).
 
 Method
 ------
@@ -326,11 +326,11 @@ def overlap(corners, K, tol=DEFAULT_TOL, exclude=None):
     """The largest penetration depth between any two panels of a configuration (a length;
     0.0 when no two panels overlap).
 
-    ``corners``: ``(P, 4, 3)`` panel corners in order around each panel, on the sphere
-    ``|x| = 1/sqrt(K)`` centred at the origin (``K > 0``), on the upper sheet of the
-    hyperboloid ``x^2 - y^2 - z^2 = 1/|K|`` (``K < 0``, Minkowski coordinates) or in one
-    plane (``K = 0``); ``K``: a real number; ``tol`` in ``[0, 1e-3]``: depths up to ``tol`` times the
-    median panel edge are contacts (shared hinge vertices, closed slits) and count as 0.
+    ``corners``: ``(P, 4, 3)`` panel corners in order around each panel, on the sphere ``|x| =
+    1/sqrt(K)`` centred at the origin (``K > 0``), on the upper sheet of the hyperboloid ``x^2 -
+    y^2 - z^2 = 1/|K|`` (``K < 0``, Minkowski coordinates) or in one plane (``K = 0``); ``K``: a
+    real number; ``tol`` in ``[0, 1e-3]``: depths up to ``tol`` times the median panel edge are
+    contacts (shared hinge vertices, closed slits) and count as 0.
     Two panels overlapping in area or one crossing another's edge give a positive depth:
     the minimum translation distance separating them (method: module docstring).
     ``exclude``: None or pairs ``(i, j)`` of panel indices not to check.

@@ -11,6 +11,8 @@ and the data contract are documented there) plus everything computed from it:
 ``tess.design(c)``          pattern compatible at cos(omega*) (eq:supp-sp-opt-loop)
 ``design_shape(w, lam)``    rim at omega* on the circle x = lam (eq:sp-opt-shape)
 ``energy_path(...)``        energies along the deployment path (:mod:`.energy`)
+``mobility(joints)``        first-order freedom with spherical joints (:mod:`.mobility`)
+``zero_energy_path(j)``     closed out-of-surface path (:mod:`.out_of_surface`)
 ``to_json``, ``to_obj``,    exports (:mod:`numeric.exports.export`)
 ``plot``
 ==========================  ==============================================================
@@ -109,6 +111,23 @@ class Tessellation(SquarePattern):
             corners = self.deploy(cos_omega).corners
         kw.setdefault("gap_tol", 1e-7)
         return mobility_of(corners, self.hinges(), joints=joints, K=float(self.K), **kw)
+
+    def zero_energy_path(self, joints=None, cos_omega_star=None, **kw):
+        """Closed rigid-panel configurations from cos(omega) = -1 to the compatible
+        ``cos_omega_star`` with the given revolute/spherical joints, and the out-of-surface
+        distance of every panel along them (SM Sec. VIII): see
+        :func:`numeric.patterns.out_of_surface.zero_energy_path` (a ``ZeroEnergyPath``)."""
+        from numeric.patterns.out_of_surface import zero_energy_path
+
+        return zero_energy_path(self, joints=joints, cos_omega_star=cos_omega_star, **kw)
+
+    def spherical_joints_for_transition(self, cos_omega_star=None, **kw):
+        """Smallest sets of hinges whose spherical joints permit the zero-energy transition
+        (SM Sec. VIII): see
+        :func:`numeric.patterns.out_of_surface.spherical_joints_for_transition`."""
+        from numeric.patterns.out_of_surface import spherical_joints_for_transition
+
+        return spherical_joints_for_transition(self, cos_omega_star=cos_omega_star, **kw)
 
     def energy_path(self, cos_omegas, model="multispring", dps=None, **kw):
         """Energy along the deployment path (SM Sec. VI): see

@@ -188,11 +188,11 @@ def _placement_plan(tess):
 class Configuration:
     """A deployed (relaxed) tessellation at ``cos_omega`` (a float, or an mpf with ``dps``).
 
-    Attributes: ``tess``, ``cos_omega``, ``dps``, ``angles`` (dict node -> (alpha, beta,
-    gamma, delta)), ``transforms`` (per panel: 3x3 rotation (K > 0, unit sphere), Lorentz
-    transformation (K < 0, unit hyperboloid) or homogeneous planar motion (K = 0)), ``corners`` (numpy ``(P, 4, 3)`` deployed corners,
-    float, same order as ``tess.corners()``), ``residuals`` (gaps at the disconnected hinges,
-    lengths, eq:supp-sp-comp; mp values when ``dps`` is given), ``disconnected``,
+    Attributes: ``tess``, ``cos_omega``, ``dps``, ``angles`` (dict node -> (alpha, beta, gamma,
+    delta)), ``transforms`` (per panel: 3x3 rotation (K > 0, unit sphere), Lorentz
+    transformation (K < 0, unit hyperboloid) or homogeneous planar motion (K = 0)), ``corners``
+    (numpy ``(P, 4, 3)`` deployed corners, float, same order as ``tess.corners()``),
+    ``residuals`` (gaps at the disconnected hinges, lengths, eq:supp-sp-comp; mp values when ``dps`` is given), ``disconnected``,
     ``overlap`` (the largest penetration depth between any two panels, a length, 0.0 when
     none: :func:`numeric.patterns.overlap.overlap`) and ``overlap_off_gaps`` (the same
     without the pairs of panels split by a disconnected hinge, whose misfit at an

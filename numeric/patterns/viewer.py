@@ -170,8 +170,8 @@ def _basis(d):
 
 def _surface(tess, all_points):
     """The sphere |y| = 1/sqrt(K) as a cap just larger than the shell (K > 0), the part of the
-    hyperboloid under it (K < 0), or the part of the plane z = 0 under the shell (K = 0): ``(x, y, z, normal)`` grids and the outward
-    normal at the shell."""
+    hyperboloid under it (K < 0), or the part of the plane z = 0 under the shell (K = 0): ``(x,
+    y, z, normal)`` grids and the outward normal at the shell."""
     K = float(tess.K)
     if K == 0:
         lo, hi = all_points.min(axis=0), all_points.max(axis=0)

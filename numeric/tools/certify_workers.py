@@ -66,7 +66,7 @@ def certify_on_cluster(box=None, workers=2, scheduler=None, split=None, max_dept
     per worker thread).  ``max_boxes`` bounds the boxes of each part.  ``progress(fraction)``
     gets the fraction of the parts done.  Raises :class:`ClusterError` when the cluster
     cannot finish."""
-    from numeric.tools.sweep import _client
+    from numeric.tools.sweep_cluster import _client
 
     margin = check_options(max_depth, max_boxes, progress, boundary_tol, margin)
     if scheduler is None and (isinstance(workers, bool) or not isinstance(workers, int)

@@ -44,10 +44,11 @@ from __future__ import annotations
 
 import os
 import sys
-from contextlib import contextmanager
 
 from numeric.tools.args import (EXIT_FAILED, BadArgument, CommandError, Parser, add_quiet,
                                 fail, guard, integer, output_path, progress_bar, real, real_list)
+from numeric.tools.sweep_cluster import (SweepError, _client, _host_port, _out_arg,
+                                         _pin_blas, _run_on, _tick)
 from numeric.tools.sweep_map import MAX_MAP_ROWS, plot_states
 from numeric.tools.sweep_store import Store, SweepResult, read_records
 
@@ -56,17 +57,6 @@ __all__ = ["sweep_states", "serial_states", "grid_points", "grid_values", "read_
 
 #: the most grid points of one sweep (and the most values of one axis)
 MAX_POINTS = 1_000_000
-#: seconds to wait for the scheduler of ``--scheduler``
-CONNECT_TIMEOUT = 20
-#: the most grid points of one cluster task (a task costs milliseconds of scheduling)
-MAX_CHUNK = 16
-
-
-class SweepError(RuntimeError):
-    """The cluster could not finish the sweep (workers lost again and again, the package
-    missing on the workers); the records computed so far are in the output file."""
-
-
 # ---------------------------------------------------------------------------- grids
 def grid_values(text, lo=None, hi=None, lo_open=False, hi_open=False, what="a number"):
     """The values of one grid axis from ``text``: ``LO:HI:N`` (``N`` equally spaced values
@@ -188,18 +178,6 @@ def _size(v, name):
 
 
 # ---------------------------------------------------------------------------- one point
-_PINNED = []
-
-
-def _pin_blas():
-    """Single-threaded BLAS in this (worker) process, once."""
-    if not _PINNED:
-        from threadpoolctl import threadpool_limits
-
-        threadpool_limits(1)
-        _PINNED.append(True)
-
-
 def _state_point(M, N, kb, kd, K, side, pin=False):
     """The record of one grid point (runs on a worker): the compatible states of the
     uniform M x N pattern, or ``states = None`` and the library's error (a ``ValueError``,
@@ -237,14 +215,6 @@ def _prepare(M, N, kbs, kds, Ks, sides, progress, on_result):
     return M, N, points
 
 
-def _out_arg(out):
-    if out is None:
-        return None
-    if not isinstance(out, (str, os.PathLike)):
-        raise ValueError(f"out must be a file path or None, got {out!r}")
-    return output_path(os.fspath(out))
-
-
 def serial_states(M, N, kbs, kds, Ks, sides, out, progress=True, on_result=None):
     """The sweep of :func:`sweep_states` computed in this process, one point after another
     (same records, same file, same resuming)."""
@@ -262,13 +232,6 @@ def serial_states(M, N, kbs, kds, Ks, sides, out, progress=True, on_result=None)
         if bar is not None:
             bar.close()
     return store.finish()
-
-
-def _tick(bar, rec, on_result):
-    if bar is not None:
-        bar.update(1)
-    if on_result is not None:
-        on_result(rec)
 
 
 def sweep_states(M, N, kbs, kds, Ks, sides, out, workers=2, scheduler=None, progress=True,
@@ -311,138 +274,6 @@ def sweep_states(M, N, kbs, kds, Ks, sides, out, workers=2, scheduler=None, prog
         if bar is not None:
             bar.close()
     return store.finish()
-
-
-def _ignore_interrupt():
-    """A worker plugin: the worker process ignores SIGINT (set in its main thread).  The
-    class is made here, so that importing this module does not import dask; dask sends it
-    to the workers by value."""
-    from distributed.diagnostics.plugin import WorkerPlugin
-
-    class IgnoreInterrupt(WorkerPlugin):
-        def setup(self, worker):
-            import signal
-            import threading
-
-            if threading.current_thread() is threading.main_thread():
-                signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-    return IgnoreInterrupt()
-
-
-def _host_port(address):
-    """``(host, port)`` of a TCP scheduler address (``None`` for other protocols), or
-    ValueError naming ``scheduler``."""
-    from distributed.comm import parse_address
-    from distributed.comm.addressing import parse_host_port
-
-    try:
-        protocol, loc = parse_address(address)
-        if protocol != "tcp":
-            return None
-        host, port = parse_host_port(loc)
-    except ValueError as exc:
-        raise ValueError(f"scheduler must be a scheduler address such as "
-                         f"'tcp://127.0.0.1:8786', got {address!r} ({exc})") from None
-    return host, port
-
-
-def _probe(address):
-    """A TCP scheduler address must accept a connection within :data:`CONNECT_TIMEOUT`
-    (else ``SweepError``), before a client is built on it (a client whose connection failed
-    blocks the interpreter again when it is collected)."""
-    import socket
-
-    hp = _host_port(address)
-    if hp is None:
-        return
-    try:
-        socket.create_connection(hp, timeout=CONNECT_TIMEOUT).close()
-    except OSError as exc:
-        raise SweepError(f"cannot reach the scheduler at {address}: "
-                         f"{exc.strerror or exc}") from None
-
-
-@contextmanager
-def _client(workers, scheduler):
-    """A dask client on the given scheduler, or on a local cluster started (and always
-    stopped) here."""
-    import logging
-    import warnings
-
-    from distributed import Client, LocalCluster
-
-    if scheduler is not None:
-        _probe(scheduler)
-        client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
-        try:
-            yield client
-        finally:
-            client.close()
-        return
-    with warnings.catch_warnings():
-        # the scheduler's HTTP routes (health, metrics; no dashboard) move off a busy port
-        warnings.filterwarnings("ignore", message="Port .* is already in use")
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, host="127.0.0.1",
-                               silence_logs=logging.ERROR)
-    try:
-        client = Client(cluster, set_as_default=False)
-        try:
-            # Ctrl-C reaches every process of the terminal: the workers leave it to this
-            # process, which stops the cluster in order (also workers restarted later)
-            client.register_plugin(_ignore_interrupt(), name="sqk-ignore-sigint")
-            yield client
-        finally:
-            client.close()
-    finally:
-        cluster.close()
-
-
-def _run_on(client, store, bar, on_result, task, *args):
-    """Submit the points still to do in chunks of at most :data:`MAX_CHUNK` (at least 8
-    chunks per worker thread; a window of them in flight) as ``task(*args, chunk,
-    pin=True)`` and store the records of each chunk as it completes."""
-    from concurrent.futures import CancelledError
-
-    from distributed import as_completed
-    from distributed.scheduler import KilledWorker
-
-    nthreads = sum(client.nthreads().values())
-    if nthreads == 0 and bar is not None:
-        bar.write("the cluster has no workers yet: waiting for them", file=sys.stderr)
-    nthreads = max(nthreads, 1)
-    todo = store.todo
-    size = max(1, min(MAX_CHUNK, len(todo) // (8 * nthreads)))
-    pending = iter([todo[i:i + size] for i in range(0, len(todo), size)])
-    done = as_completed(loop=client.loop)
-
-    def submit_next():
-        chunk = next(pending, None)
-        if chunk is not None:
-            done.add(client.submit(task, *args, chunk, pin=True))
-
-    for _ in range(4 * nthreads + 4):
-        submit_next()
-    for fut in done:
-        try:
-            recs = fut.result()
-        except KilledWorker as exc:
-            raise SweepError(f"a grid point was lost with its worker too many times ({exc}); "
-                             f"{store.computed} new records saved, run again to resume"
-                             ) from None
-        except CancelledError:
-            raise SweepError(f"the cluster cancelled the sweep (scheduler restarted?); "
-                             f"{store.computed} new records saved, run again to resume"
-                             ) from None
-        except ImportError as exc:
-            raise SweepError(f"the workers cannot run the sweep ({exc}); install this package "
-                             f"on every worker") from None
-        fut.release()
-        submit_next()
-        for rec in recs:
-            if store.add(rec):
-                _tick(bar, rec, on_result)
 
 
 # ---------------------------------------------------------------------------- the command

@@ -37,7 +37,7 @@ from numeric.tools.args import (EXIT_FAILED, BadArgument, CommandError, add_quie
 from numeric.tools.sweep_store import Store
 
 __all__ = ["sample_pattern", "search_point", "search_states", "three_state_records",
-           "add_parser", "run", "MAX_SAMPLES"]
+           "push_count", "add_parser", "run", "MAX_SAMPLES"]
 
 #: the most samples of one search
 MAX_SAMPLES = 10_000_000
@@ -67,7 +67,7 @@ def search_point(seed, sample, K=-1.0, sides=(0.5, 4.0), ratios=(0.15, 0.85),
     from numeric.patterns.propagation import loop_of
 
     if pin:
-        from numeric.tools.sweep import _pin_blas
+        from numeric.tools.sweep_cluster import _pin_blas
 
         _pin_blas()
     rec = {"seed": seed, "sample": sample}
@@ -114,7 +114,7 @@ def _valid(rec):
 def _range(value, name, lo, hi):
     try:
         a, b = (float(v) for v in value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ValueError(f"{name} must be a pair (lo, hi) of real numbers in [{lo}, {hi}], "
                          f"got {value!r}") from None
     if not lo <= a < b <= hi:
@@ -134,17 +134,18 @@ def search_states(n, seed=0, K=-1.0, sides=(0.5, 4.0), ratios=(0.15, 0.85), boun
     ``ratios``: the range of the cut ratios in (0, 1); ``boundary``: the share of samples with
     a random boundary, in [0, 1].  ``on_result(record)`` is called after each new record.
     """
-    from numeric.tools.sweep import SweepError, _client, _out_arg, _run_on, _tick
+    import numpy as np
+
+    from numeric.input.numbers import real_input_float
+    from numeric.tools.sweep_cluster import SweepError, _client, _out_arg, _run_on, _tick
 
     for name, v, lo in (("n", n, 1), ("seed", seed, 0)):
         if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= MAX_SAMPLES:
             raise ValueError(f"{name} must be an integer from {lo} to {MAX_SAMPLES}, got {v!r}")
-    try:
-        K = float(K)
-    except (TypeError, ValueError):
-        raise ValueError(f"K must be a real number < 0, got {K!r}") from None
-    if not (math.isfinite(K) and K < 0):
-        raise ValueError(f"K must be a finite real number < 0 (a hyperbolic sheet), got {K!r}")
+    K = real_input_float(K, "K", "(-inf, 0)")
+    if np.ndim(K) != 0 or not (math.isfinite(float(K)) and K < 0):
+        raise ValueError(f"K must be one finite real number < 0 (a hyperbolic sheet), got {K!r}")
+    K = float(K)
     sides = _range(sides, "sides", 1e-6, 4.0)
     ratios = _range(ratios, "ratios", 1e-6, 1 - 1e-6)
     if isinstance(boundary, bool) or not isinstance(boundary, (int, float)) \
@@ -186,6 +187,86 @@ def three_state_records(records):
     """The records with three or more states, the most robust (largest ``margin``) first."""
     hits = [r for r in records if r.get("states") and len(r["states"]) >= 3]
     return sorted(hits, key=lambda r: -(r.get("margin") or 0.0))
+
+
+def _h_on_grid(rec, z, n=600):
+    """h(t) = rho(t) - 1 of the loop of the pattern ``z = (side*sqrt(-K), kb (4), kd (4))``
+    with the boundary of ``rec`` on n points of (0, t_r]; None if the pattern is not built."""
+    import numpy as np
+
+    from numeric.patterns.pattern import Tessellation
+    from numeric.patterns.propagation import loop_of
+    from numeric.slits import kernel as _k
+    from numeric.slits.backend import FLOAT64_SCALAR
+
+    K = float(rec["K"])
+    if not (0.05 < z[0] <= 4.0 and np.all((z[1:] > 0.02) & (z[1:] < 0.98))):
+        return None
+    try:
+        t = Tessellation.square(3, 3, z[0] / math.sqrt(-K), K, kb=z[1:5].reshape(2, 2),
+                                kd=z[5:9].reshape(2, 2), boundary=rec["boundary"])
+        loop = loop_of(t)
+        tr = loop._cr_float() + 1.0
+    except ValueError:
+        return None
+    ts = np.linspace(tr / n, tr, n)
+    return np.array([_k.chain_rho(FLOAT64_SCALAR, loop._cf_float, float(x)) - 1 for x in ts])
+
+
+def _gap_to_more(h):
+    """How far the sampled h is from one more root: the smallest |h| at an interior local
+    extremum that does not cross 0 (two new roots when it does) or at the two ends (one new
+    root enters there), relative to max |h|; -1 when h has more sign changes already."""
+    import numpy as np
+
+    scale = float(np.abs(h).max()) or 1.0
+    cand = [abs(h[0]), abs(h[-1])]
+    for i in range(1, len(h) - 1):
+        if (h[i] - h[i - 1]) * (h[i + 1] - h[i]) < 0:          # a local extremum
+            cand.append(abs(h[i]))
+    return min(cand) / scale
+
+
+def push_count(rec, maxiter=300):
+    """Optimised search from a record (:func:`search_point`): Nelder-Mead on ``side*sqrt(-K)``
+    and the eight cut ratios (boundary fixed) keeping the number of sign changes of h(t) =
+    rho(t) - 1 (the states besides -1) and driving :func:`_gap_to_more` (the distance to one
+    more root, relative) to 0.  Returns ``(states found, best gap, z)``: a gap that stays
+    positive means no further state was reached from this start."""
+    import numpy as np
+    from scipy.optimize import minimize
+
+    if not _valid(rec) or not rec.get("states") or not all(k in rec for k in
+                                                          ("K", "side", "kb", "kd", "boundary")):
+        raise ValueError("rec must be a record of search_point whose pattern was built")
+    if isinstance(maxiter, bool) or not isinstance(maxiter, int) or not 1 <= maxiter <= 100000:
+        raise ValueError(f"maxiter must be an integer from 1 to 100000, got {maxiter!r}")
+    K = float(rec["K"])
+    z0 = np.array([rec["side"] * math.sqrt(-K)] + sum(rec["kb"], []) + sum(rec["kd"], []))
+    h0 = _h_on_grid(rec, z0)
+    if h0 is None:
+        raise ValueError("rec: its pattern cannot be built")
+    base = int(np.count_nonzero(np.sign(h0[1:]) != np.sign(h0[:-1])))
+    best = {"n": base, "gap": _gap_to_more(h0), "z": z0}
+
+    def score(z):
+        h = _h_on_grid(rec, z)
+        if h is None:
+            return 10.0
+        n = int(np.count_nonzero(np.sign(h[1:]) != np.sign(h[:-1])))
+        if n > best["n"]:
+            best.update(n=n, gap=0.0, z=z.copy())
+            return -1.0
+        if n < base:
+            return 5.0
+        g = _gap_to_more(h)
+        if n == best["n"] and g < best["gap"]:
+            best.update(gap=g, z=z.copy())
+        return g
+
+    minimize(score, z0, method="Nelder-Mead", options=dict(maxiter=maxiter, xatol=1e-9,
+                                                          fatol=1e-12))
+    return best["n"] + 1, best["gap"], best["z"]
 
 
 # ---------------------------------------------------------------------------- the command
@@ -235,7 +316,7 @@ def add_parser(sub):
 
 def run(args, prog):
     """Run ``sqk sweep search`` from parsed arguments; returns the exit status."""
-    from numeric.tools.sweep import SweepError
+    from numeric.tools.sweep_cluster import SweepError
 
     if args.scheduler is not None and args.workers is not None:
         raise CommandError("--workers and --scheduler exclude each other")

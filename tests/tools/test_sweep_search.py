@@ -94,3 +94,16 @@ def test_cli(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         sweep.main(["search", "--n", "5", "--K", "1", "--out", str(out)])
     assert exc.value.code == 2 and "--K" in capsys.readouterr().err
+
+
+def test_push_count_keeps_three_and_reports_the_gap():
+    """The optimised search from the record HIT stays at three states (what the README reports
+    for the most robust starts), and rejects records that are not search records."""
+    from numeric.tools.sweep_search import push_count
+
+    n, gap, z = push_count(search_point(*HIT), maxiter=20)
+    assert n == 3 and 0 <= gap < 1 and len(z) == 9
+    with pytest.raises(ValueError, match="rec"):
+        push_count({"seed": 0})
+    with pytest.raises(ValueError, match="maxiter"):
+        push_count(search_point(*HIT), maxiter=0)
