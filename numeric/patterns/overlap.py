@@ -117,6 +117,16 @@ def _sat(A, B):
     return depth, Nrm[rows, k], mid
 
 
+def _depth_ends(A, B, d, ax, mid):
+    """The chart points ``q -/+ (d/2) n`` whose distance on the surface is the depth: ``n``
+    the minimising axis of :func:`_sat`, ``q`` the point of the axis line through the pair's
+    mean at the middle of the overlap interval."""
+    m0 = 0.5 * (A.mean(axis=1) + B.mean(axis=1))
+    q = m0 + (mid - np.einsum("nd,nd->n", m0, ax))[:, None] * ax
+    half = 0.5 * d[:, None] * ax
+    return q - half, q + half
+
+
 def _split(Q):
     """The four geodesic sub-quadrilaterals (4n, 4, 3) of unit quadrilaterals Q (n, 4, 3):
     edge midpoints joined to the normalised mean (their union is the panel)."""
@@ -188,16 +198,13 @@ def _pair_depths(C, K, pairs, level=0):
     d, ax, mid = _sat(A, B)
     hit = d > 0
     if np.any(hit):
-        m0 = 0.5 * (A[hit].mean(axis=1) + B[hit].mean(axis=1))
-        axh = ax[hit]
-        q = m0 + (mid[hit] - np.einsum("nd,nd->n", m0, axh))[:, None] * axh
-        half = 0.5 * d[hit][:, None] * axh
+        g1, g2 = _depth_ends(A[hit], B[hit], d[hit], ax[hit], mid[hit])
 
         def back(g):
             X = n[hit] + g[:, :1] * e1[hit] + g[:, 1:] * e2[hit]
             return X / np.linalg.norm(X, axis=1, keepdims=True)
 
-        X1, X2 = back(q - half), back(q + half)
+        X1, X2 = back(g1), back(g2)
         ang = np.arctan2(np.linalg.norm(np.cross(X1, X2), axis=1),
                          np.einsum("nd,nd->n", X1, X2))
         out[hit] = R * ang
@@ -237,16 +244,13 @@ def _pair_depths_hyperbolic(C, K, pairs):
     out = np.zeros(len(pairs))
     hit = d > 0
     if np.any(hit):
-        m0 = 0.5 * (A[hit].mean(axis=1) + B[hit].mean(axis=1))
-        axh = ax[hit]
-        q = m0 + (mid[hit] - np.einsum("nd,nd->n", m0, axh))[:, None] * axh
-        half = 0.5 * d[hit][:, None] * axh
+        g1, g2 = _depth_ends(A[hit], B[hit], d[hit], ax[hit], mid[hit])
 
         def lift(g):              # chart point -> unit hyperboloid (boosted frame)
             Y = np.concatenate([np.ones((len(g), 1)), g], axis=1)
             return Y / np.sqrt(np.maximum(_minkowski(Y, Y), 1e-300))[:, None]
 
-        D = lift(q - half) - lift(q + half)           # Minkowski chord 2 sinh(dist/2)
+        D = lift(g1) - lift(g2)                       # Minkowski chord 2 sinh(dist/2)
         out[hit] = 2 * R * np.arcsinh(0.5 * np.sqrt(np.maximum(-_minkowski(D, D), 0.0)))
     return out
 

@@ -270,6 +270,10 @@ class Slit:
     def _coeffs_float(self):
         key = ("f", self._force_general)
         cf = self._cache.get(key)
+        if cf is None and not self.planar and abs(float(self.K)) < 1e-300:
+            # |K| below the float64 range: the planar coefficients are the float64 values (the
+            # difference is O(K (a+b)^2), hundreds of digits below the last bit)
+            cf = Slit(*self.lengths, K=0)._coeffs_float()
         if cf is None:
             with working(17) as ctx:
                 raw = self._mp_dict(ctx)
