@@ -194,7 +194,7 @@ class _Joints:
     def restore(self, R, s, tol, maxiter=30):
         """Close the joints from ``(R, s)`` by Gauss-Newton with minimum-norm steps:
         ``(R, s, closed, gap, angle)``; stops when the residual no longer falls."""
-        best = None
+        best, stalls = None, 0
         for _ in range(maxiter):
             c, A, gap, ang = self.equations(R, s)
             cn = float(np.abs(c).max(initial=0.0))

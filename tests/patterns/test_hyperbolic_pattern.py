@@ -19,9 +19,6 @@ from hypothesis import given, settings, strategies as st
 from numeric.patterns.pattern import Tessellation
 from numeric.patterns.errors import PatternError
 
-MP = mpmath.mp.clone() if hasattr(mpmath.mp, "clone") else None
-
-
 def _ctx(dps):
     ctx = mpmath.MPContext()
     ctx.dps = dps
