@@ -35,13 +35,17 @@ def test_threads_do_not_share_precision():
     errors = []
 
     def job(dps):
+        # the reference is a context of this thread's own: ``mpmath.workdps`` on the shared
+        # global context is not thread safe (four threads entering and leaving it can leave
+        # ``mpmath.mp`` at another thread's precision)
+        ref = mpmath.MPContext()
+        ref.dps = dps + 20
         for _ in range(50):
             with working(dps) as ctx:
                 v = result(ctx.sqrt(2), dps)
-            with mpmath.workdps(dps + 20):
-                err = abs(v - mpmath.sqrt(2))
-                if err > mpmath.mpf(10) ** (1 - dps):
-                    errors.append((dps, err))
+            err = abs(ref.mpf(v) - ref.sqrt(2))
+            if err > ref.mpf(10) ** (1 - dps):
+                errors.append((dps, err))
 
     ts = [threading.Thread(target=job, args=(d,)) for d in (15, 100, 15, 100)]
     for t in ts:
