@@ -81,7 +81,8 @@ def mobility_of(corners, hinges, joints=None, K=1.0, tol=1e-9, gap_tol=1e-9):
     H = list(hinges)
     kinds = joint_kinds(joints, len(H))
     if not (isinstance(K, (int, float, np.floating, np.integer)) and math.isfinite(K) and K >= 0):
-        raise ValueError(f"K must be a finite number >= 0, got {K!r}")
+        raise ValueError(f"K must be a finite number >= 0, got {K!r} (rigid panels move in "
+                         "Euclidean space; K < 0 panels live on the Minkowski hyperboloid)")
     edges = np.linalg.norm(np.roll(C, -1, axis=1) - C, axis=2)
     scale = float(np.median(edges))
     if K == 0:

@@ -322,7 +322,9 @@ def _options(tess, joints, steps, tol, max_halvings, progress):
     pattern_arg(tess)
     K = float(tess.K)
     if not K >= 0:
-        raise ValueError(f"the pattern's K must be >= 0 for out-of-surface paths, got {K!r}")
+        raise ValueError(f"the pattern's K must be >= 0 for out-of-surface paths, got {K!r} "
+                         "(rigid panels move in Euclidean space; K < 0 panels live on the "
+                         "Minkowski hyperboloid)")
     kinds = joint_kinds(joints, len(tess.hinges()))
     steps = int_option(steps, "steps", 8, 10000)
     tol = real_option(tol, "tol", 0.0, 1e-3)

@@ -101,7 +101,7 @@ def _as_slits(slits, K):
                                  f"{len(sides)} values")
             if K is None:
                 raise ValueError(f"slit C{i} is given by its sides: give the curvature K "
-                                 "(K >= 0) or Slit objects")
+                                 "(any real K, see Slit) or Slit objects")
             try:
                 s = Slit(*sides, K=K)
             except ValueError as err:

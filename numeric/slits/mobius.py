@@ -11,6 +11,11 @@ The value is returned as -1 + 2 P (1+x)/den for x <= 0 and 1 - 2 Q (1-x)/den for
 den = (P+Q) + (P-Q) x = P (1+x) + Q (1-x) (no cancellation, also as P -> 0), so it keeps
 relative accuracy of 1 + g near -1 and of 1 - g near +1.
 Compatible states: x = +-1 for K > 0 (P < Q); g = identity for K = 0.
+
+On a hyperbolic sheet (K < 0) the same chain holds with the hyperbolic laws of cosines: with
+r = sqrt(-K), P_i = cosh^2((a_i+b_i) r/2), Q_i = cosh^2((a_i-b_i) r/2) and
+P_i - Q_i = sinh(a_i r) sinh(b_i r) > 0 (the analytic continuation sqrt K -> i sqrt(-K) of the
+sphere's forms), so P > Q and the states are again x = +-1 (now g'(-1) = P/Q > 1).
 """
 from __future__ import annotations
 
@@ -40,16 +45,14 @@ def _slits(pairs, K):
         except (TypeError, ValueError):
             raise ValueError(f"each pair must be (a_i, b_i), got {p!r}") from None
         out.append(Slit(a, b, a, b, K=K))
-    if out[0].hyperbolic:
-        raise ValueError(f"curvature K must be >= 0 for the Moebius loop eq:sp-para-loop "
-                         f"(sphere K > 0 or plane K = 0), got {K!r}; a hyperbolic Moebius slit "
-                         "is a Slit(a, b, a, b, K) and its loop a Loop")
     return out
 
 
 def _pq(ctx, slits):
     K = eval_exact(ctx, slits[0].K)
-    r = ctx.sqrt(K)
+    r = ctx.sqrt(abs(K))
+    # sphere: cos, and P_i - Q_i = -sin(a r) sin(b r); hyperbolic sheet: cosh, and +sinh sinh
+    cos, sin, sign = (ctx.cos, ctx.sin, -1) if K > 0 else (ctx.cosh, ctx.sinh, 1)
     Ps, Qs, Ds = [], [], []
     for s in slits:
         a, b = eval_exact(ctx, s.a), eval_exact(ctx, s.b)
@@ -58,9 +61,9 @@ def _pq(ctx, slits):
             Qs.append(ctx.one)
             Ds.append(ctx.zero)
         else:
-            Ps.append(ctx.cos((a + b) * r / 2) ** 2)
-            Qs.append(ctx.cos((a - b) * r / 2) ** 2)
-            Ds.append(-ctx.sin(a * r) * ctx.sin(b * r))
+            Ps.append(cos((a + b) * r / 2) ** 2)
+            Qs.append(cos((a - b) * r / 2) ** 2)
+            Ds.append(sign * sin(a * r) * sin(b * r))
     P = Ps[0] * Ps[1] * Ps[2] * Ps[3]
     Q = Qs[0] * Qs[1] * Qs[2] * Qs[3]
     diff = ctx.zero
@@ -94,8 +97,9 @@ def _eval(P, Q, D, x, t, s, lt):
 def mobius_loop(pairs, K, x, dps=None):
     """g^e(x) (eq:sp-para-loop) for Moebius slits, x = cos(beta_1) in [-1, 1].
 
-    ``pairs`` = [(a_i, b_i)] (a_i = c_i, b_i = d_i); float64 (numpy arrays accepted) or
-    mpmath at ``dps`` digits.
+    ``pairs`` = [(a_i, b_i)] (a_i = c_i, b_i = d_i); any real K with the side bounds of
+    :class:`Slit` (cosh for K < 0, see the module docstring); float64 (numpy arrays
+    accepted) or mpmath at ``dps`` digits.
 
     >>> pairs = [(0.5, 0.3), (0.4, 0.45), (0.6, 0.2), (0.35, 0.5)]
     >>> mobius_loop(pairs, 1, -1.0), mobius_loop(pairs, 1, 1.0), mobius_loop(pairs, 0, 0.25)

@@ -173,3 +173,12 @@ def test_hyperbolic_side_bound_is_a_clear_error():
         Tessellation.square(3, 3, 5.0, -1)
     with pytest.raises(PatternError, match="K must be"):
         Tessellation.square(3, 3, 1.0, float("nan"))
+
+
+def test_out_of_surface_motion_refuses_k_below_zero_and_says_why():
+    # rigid panels move in Euclidean space; the K < 0 panels are on the Minkowski hyperboloid
+    t = Tessellation.square(3, 3, 1.0, -1, kb=0.4, kd=0.3)
+    for call in (lambda: t.mobility([]), lambda: t.zero_energy_path([0]),
+                 lambda: t.spherical_joints_for_transition()):
+        with pytest.raises(ValueError, match="K must be .*>= 0.*Minkowski"):
+            call()

@@ -13,7 +13,7 @@ from fractions import Fraction as Fr
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from numeric import Loop, Slit
@@ -45,6 +45,50 @@ def test_mobius_slits_match_too():
             with working(50) as ctx:
                 assert abs(ctx.mpf(s.gbar(x, dps=45))
                            - ctx.mpf(hyperbolic_gbar(a, b, a, b, -1, x, dps=45))) < 1e-40
+
+
+@pytest.mark.parametrize("K", [-1, Fr(-1, 4), -3])
+def test_mobius_loop_closed_form_matches_the_hyperboloid_chain(K):
+    """eq:sp-para-loop continued to K < 0 (cosh^2, P_i - Q_i = sinh sinh) against four
+    hyperboloid voids chained, cos(beta_i) = gbar_i(-cos(beta_{i+1})), at 45 digits."""
+    from numeric.slits.mobius import mobius_loop, mobius_pq
+
+    pairs = [(Fr(1, 2), Fr(3, 10)), (Fr(2, 5), Fr(9, 20)), (Fr(3, 5), Fr(1, 5)),
+             (Fr(7, 20), Fr(1, 2))]
+    for x in (Fr(-99, 100), Fr(-2, 5), Fr(1, 10), Fr(7, 10), Fr(9999, 10000)):
+        with working(60) as ctx:
+            y = ctx.mpf(x.numerator) / x.denominator
+            for a, b in pairs[::-1]:
+                y = ctx.mpf(hyperbolic_gbar(a, b, a, b, K, -y, dps=50))
+            assert abs(ctx.mpf(mobius_loop(pairs, K, x, dps=45)) - y) < ctx.mpf(10) ** -40
+    # the states stay the compact ones, +-1, and -1 is now repelling: g'(-1) = P/Q > 1
+    P, Q, D = mobius_pq(pairs, K, dps=40)
+    assert D > 0 and P > Q
+    loop = Loop([Slit(a, b, a, b, K=K) for a, b in pairs])
+    assert loop.compatible_states() == [-1.0, 1.0]
+    with working(40) as ctx:
+        P, Q, D = ctx.mpf(P), ctx.mpf(Q), ctx.mpf(D)
+        assert abs(ctx.mpf(loop.slope_at_compact(30)) - P / Q) < ctx.mpf(10) ** -28
+        assert abs(P - Q - D) < ctx.mpf(10) ** -38
+    xs = np.linspace(-1, 1, 9)
+    assert np.max(np.abs(mobius_loop([(float(a), float(b)) for a, b in pairs], float(K), xs)
+                         - loop(xs))) < 1e-14
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(-30, -3), st.floats(-1.0, 1.0))
+@example(-3.0, 0.0)
+def test_mobius_loop_is_continuous_through_k_zero(log_eps, x):
+    """float64 on either side of the plane: g^e(x) - x = O(K) with the same coefficient
+    -(1/2) sum a_i b_i (1 - x^2) (eq:gcosbeta1) from above and below."""
+    from numeric.slits.mobius import mobius_loop
+
+    eps = 10.0 ** log_eps
+    pairs = [(0.5, 0.3), (0.4, 0.45), (0.6, 0.2), (0.35, 0.5)]
+    lead = -0.5 * sum(a * b for a, b in pairs) * (1 - x * x)
+    for K in (eps, -eps):
+        got = mobius_loop(pairs, K, x) - x
+        assert abs(got - lead * K) <= 4e-16 + 2 * abs(K) ** 2 + abs(lead * K) * 1e-12
 
 
 def test_derivatives_lie_in_the_certified_balls():
