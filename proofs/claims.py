@@ -474,6 +474,8 @@ def _hyperbolic_claims(sp, k, c):
     K, (a, b, cc, d), g = sp.Symbol("K", real=True), sp.symbols("a b c d", positive=True), sp.Function("gbar")
     ddg, al, be, ga, A, B = (sp.Derivative(g(x, K), x, 2), *sp.symbols("alpha beta gamma A B", positive=True))
     lam, g1, d2, ab = (a + b) * sp.sqrt(-K), sp.Derivative(g(x), x), sp.Derivative(g(x), x, 2), a + b
+    j, (Pm, Qm), ge = c["j"], sp.symbols("P Q", positive=True), c["ap"]("g^e", 0, x)
+    aj, bj = sp.IndexedBase("a")[j], sp.IndexedBase("b")[j]
     return {
         "hyperbolic.continuity": (eq(sp.Limit(g(x, K), K, 0, "-"), g(x, 0)),
                                   eq(sp.Limit(g(x, K), K, 0, "+"), g(x, 0))),
@@ -489,6 +491,12 @@ def _hyperbolic_claims(sp, k, c):
         "hyperbolic.substitution": (eq(A, sp.I * H.Ah), eq(sp.sin(A), sp.I * sh(H.Ah)), eq(sp.cos(A), ch(H.Ah))),
         "hyperbolic.reference": eq(sp.Function("gbar_closed")(x, K), sp.Function("gbar_hyperboloid")(x, K)),
         "hyperbolic.mobius": (eq(g(x), H.mobius_printed(x, ch(A), sh(A), ch(B), sh(B))), lt(d2, 0)),
+        "hyperbolic.mobius_loop": (
+            eq(ge, ((Pm + Qm) * x + Pm - Qm) / ((Pm + Qm) + (Pm - Qm) * x)), gt(Pm, Qm),
+            *(eq(v, sp.Product(ch((aj + s * bj) * sp.sqrt(-K) / 2)**2, (j, 1, 4)))
+              for v, s in ((Pm, 1), (Qm, -1))),
+            sp.Implies(eq(ge, x), sp.Or(eq(x, -1), eq(x, 1))),
+            eq(sp.Subs(sp.Derivative(ge, x), x, -1), Pm / Qm)),
         "hyperbolic.sufficient": sp.Implies(sp.And(lt(lam, 1), le(lam * ab, sp.Abs(a - cc)), eq(ab, cc + d)),
                                             gt(d2, 0)),
         "hyperbolic.sufficient_box": sp.Implies(sp.And(eq(5 * a, ab), eq(5 * cc, 3 * ab), eq(ab, cc + d),

@@ -14,7 +14,8 @@ gbar'' > 0 (convexity.spherical, convexity.planar).  For K < 0:
   (python-flint ``arb_series``: the Taylor coefficients of the construction in x = cos(alpha)
   are balls that contain the exact ones);
 * for a = c, b = d gbar'' < 0 everywhere (hyperbolic.mobius, exact), so a sufficient condition
-  for gbar'' > 0 must keep a - c away from 0; the condition |a - c| >= (a + b)^2 sqrt(-K) is
+  for gbar'' > 0 must keep a - c away from 0 (and their loop is still eq:sp-para-loop, with
+  cosh^2 in P and Q: hyperbolic.mobius_loop, exact); the condition |a - c| >= (a + b)^2 sqrt(-K) is
   checked on random voids (hyperbolic.sufficient) and certified on a region of (scale, x) for
   one shape by ball arithmetic on scale-free forms (hyperbolic.sufficient_box).
 """
@@ -260,6 +261,17 @@ def _mobius():
     from sqk_symbolic.hyperbolic import mobius_case
 
     return _out(mobius_case())
+
+
+@LEMMA.step("hyperbolic.mobius_loop", equation="eq:sp-para-loop",
+            claim="for a_i = c_i, b_i = d_i and K < 0 the loop is eq:sp-para-loop with P, Q = "
+                  "prod cosh^2[(a_i +- b_i) sqrt(-K)/2]; P > Q, so its compatible states are "
+                  "exactly x = +-1, and g'(-1) = P/Q > 1",
+            cites=("hyperbolic.mobius", "mobius.compose", "mobius.loop", "mobius.roots"))
+def _mobius_loop():
+    from sqk_symbolic.hyperbolic_loop import loop_case
+
+    return _out(loop_case())
 
 
 #: the sufficient condition of hyperbolic.sufficient: |a - c| >= KAPPA (a + b)^2 sqrt(-K)

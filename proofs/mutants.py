@@ -359,6 +359,9 @@ def registry():
         ("hyperbolic.mobius", "Moebius form: numerator sinh A sinh B - x (..) -> -sinh A sinh B - x (..)",
          set_attr(HS, "mobius_printed", lambda orig: lambda x_, ca_, sa_, cb_, sb_:
                   (-sa_ * sb_ - x_ * (1 + ca_ * cb_)) / ((1 + ca_ * cb_) - x_ * sa_ * sb_))),
+        ("hyperbolic.mobius_loop", "P_i = cosh^2((a+b)/2) and Q_i = cosh^2((a-b)/2) swapped",
+         set_attr("sqk_symbolic.hyperbolic_loop", "half_argument_pq",
+                  lambda orig: lambda: orig()[::-1])),
         ("hyperbolic.sufficient_box", "shape 1 : 4 : 3 : 2 -> 1 : 3 : 1 : 3 (a = c, gbar'' < 0 there)",
          set_attr(HYP, "BOX_SHAPE", lambda v: (Fraction(1, 4), Fraction(3, 4), Fraction(1, 4),
                                                Fraction(3, 4)))),
