@@ -56,6 +56,11 @@ SNAP_ULPS = 8
 _BAD_VALUES = (sp.nan, sp.zoo, sp.oo, -sp.oo)
 
 
+def has_non_finite(expr):
+    """True if the SymPy object contains NaN or an infinity (nan, zoo, oo, -oo)."""
+    return expr.has(*_BAD_VALUES)
+
+
 def _fail(name, allowed, shown, why=""):
     return ValueError(f"{name} must be a finite real number in {allowed}, got {shown}{why}")
 
@@ -152,9 +157,13 @@ def as_exact(value, name, allowed, *, symbolic=True):
 def as_expr(value, name="expr"):
     """A SymPy expression argument of the algebraic tools (:mod:`sqk_symbolic.algebra`,
     the reductions of :mod:`sqk_symbolic.ellipse_coords`): a SymPy expression is returned
-    as it is (no assumption queries: these tools prove identities of any expression);
-    anything else goes through :func:`as_exact`."""
+    as it is (no assumption queries: these tools prove identities of any expression, complex
+    ones included, as in the substitution sqrt(K) -> i sqrt(-K)) unless it contains NaN or an
+    infinity; anything else goes through :func:`as_exact`."""
     if isinstance(value, sp.Expr):
+        if has_non_finite(value):
+            raise ValueError(f"{name} must be a SymPy expression without NaN or infinities "
+                             f"(symbols and complex numbers allowed), got {_shown(value)}")
         return value
     return as_exact(value, name, "SymPy expressions (symbols allowed)", symbolic=True)
 

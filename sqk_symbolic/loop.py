@@ -59,7 +59,7 @@ from .feasible import _check_x as _feasible_check_x
 from .feasible import (_MARGIN, _S, _SMALL, _TOL, _Params, _as_x, _check_closure, _exact_sign,
                        _exact_value, _finite, _gamma_margin, _is, _outside, _params,
                        _params_cached, _show, _sign, slit_domain)
-from .inputs import as_exact
+from .inputs import as_exact, has_non_finite
 
 __all__ = ["gbar", "gbar_prime", "gbar_second", "loop_function", "slit_domain", "GbarValue",
            "GbarDerivative"]
@@ -182,7 +182,7 @@ def _basic_args(args, names):
     for v, n in zip(args, names):
         if not isinstance(v, sp.Basic):
             v = as_exact(v, n, "numbers (see gbar)")
-        elif not isinstance(v, sp.Expr) or v.has(sp.nan, sp.zoo, sp.oo, sp.I):
+        elif not isinstance(v, sp.Expr) or has_non_finite(v) or v.has(sp.I):
             # (a cheap test, also for large expressions; booleans such as sympy.true are no numbers)
             raise ValueError(f"{n} must be a finite real number (see gbar), got {v}")
         out.append(v)

@@ -15,7 +15,9 @@ mapped onto itself by the half-turn about the midpoint ``M`` of the diagonal ``X
   compositions multiply the ``P``'s and the ``Q``'s (eq:sp-ge-para, eq:sp-para-loop).
 
 Public functions: :func:`mobius_PQ`, :func:`mobius_map` (one slit) and :func:`mobius_loop`
-(four slits).  The derivations used by ``proofs/mobius.py`` are the cached functions
+(four slits).  They also take K < 0, where ``P = cosh^2((A_h+B_h)/2)``,
+``Q = cosh^2((A_h-B_h)/2)`` with ``A_h = a sqrt(-K)`` (proved in
+:mod:`sqk_symbolic.hyperbolic_loop`).  The derivations used by ``proofs/mobius.py`` are the cached functions
 ``derive_*``.
 
 >>> import sympy as sp
@@ -68,11 +70,16 @@ def _sign30(v):
     return 1 if val > 0 else -1
 
 
+def _sign(v):
+    """Sign of a real number expression: SymPy's assumptions, else decided at 30 digits."""
+    return 1 if v.is_positive else (0 if v.is_zero else (-1 if v.is_negative else _sign30(v)))
+
+
 def _check_number(name, v, *, positive):
     v = as_sympy(name, v, "(0, pi/sqrt(K))" if positive else "[0, inf)")
     if v.free_symbols:
         return v
-    sign = 1 if v.is_positive else (0 if v.is_zero else (-1 if v.is_negative else _sign30(v)))
+    sign = _sign(v)
     if positive and sign != 1:
         raise ValueError(f"{name} must be > 0, got {v}")
     if not positive and sign < 0:
@@ -87,8 +94,8 @@ def _check_pair(i, pair, Kv):
         raise ValueError(f"slit {i}: expected a pair (a, b) of side lengths, got {pair!r}") from None
     av = _check_number(f"a_{i}", av, positive=True)
     bv = _check_number(f"b_{i}", bv, positive=True)
-    if not (av.free_symbols or bv.free_symbols or Kv.free_symbols) and Kv != 0:
-        # the whole slit F2 F1 is a minor arc: (a + b) sqrt(K) < pi (then P > 0)
+    if not (av.free_symbols or bv.free_symbols or Kv.free_symbols) and _sign(Kv) > 0:
+        # on the sphere the whole slit F2 F1 is a minor arc: (a + b) sqrt(K) < pi (then P > 0)
         if not bool(((av + bv) * sp.sqrt(Kv) - sp.pi).evalf(30) < 0):
             raise ValueError(f"slit {i}: a + b must be < pi/sqrt(K) = {sp.N(sp.pi / sp.sqrt(Kv), 8)}, "
                              f"got a + b = {av + bv}, K = {Kv} (then P = cos^2((a+b) sqrt(K)/2) > 0)")
@@ -103,12 +110,29 @@ def _check_x(xv):
     return xv
 
 
-def mobius_PQ(av, bv, Kv):
-    """``(P, Q) = (cos^2((a+b) sqrt(K)/2), cos^2((a-b) sqrt(K)/2))`` of one slit (eq:sp-gei-para)."""
-    Kv = _check_number("K", Kv, positive=False)
-    av, bv = _check_pair(1, (av, bv), Kv)
+def _check_curvature(Kv):
+    """K as a SymPy value: any real number (sphere K > 0, plane K = 0, hyperbolic sheet K < 0)
+    or an expression with symbols."""
+    return as_sympy("K", Kv, "(-inf, inf) (sphere K > 0, plane K = 0, hyperbolic sheet K < 0)")
+
+
+def _pq(av, bv, Kv):
+    """(P_i, Q_i) of one checked slit: cos^2((a +- b) sqrt(K)/2) for K >= 0 or symbolic K,
+    cosh^2((a +- b) sqrt(-K)/2) for K < 0 (hyperbolic.mobius_loop)."""
+    if not Kv.free_symbols and _sign(Kv) < 0:
+        r = sp.sqrt(-Kv)
+        return sp.cosh((av + bv) * r / 2) ** 2, sp.cosh((av - bv) * r / 2) ** 2
     r = sp.sqrt(Kv)
     return sp.cos((av + bv) * r / 2) ** 2, sp.cos((av - bv) * r / 2) ** 2
+
+
+def mobius_PQ(av, bv, Kv):
+    """``(P, Q)`` of one slit (eq:sp-gei-para): ``(cos^2((a+b) sqrt(K)/2), cos^2((a-b) sqrt(K)/2))``
+    on the sphere and the plane, ``(cosh^2((a+b) sqrt(-K)/2), cosh^2((a-b) sqrt(-K)/2))`` for
+    K < 0 (proof step hyperbolic.mobius_loop)."""
+    Kv = _check_curvature(Kv)
+    av, bv = _check_pair(1, (av, bv), Kv)
+    return _pq(av, bv, Kv)
 
 
 def mobius_matrix(P, Q):
@@ -129,8 +153,8 @@ def mobius_map(av, bv, Kv, xv):
     """``g^e_i(x)``: ``cos(beta_i)`` from ``x = cos(beta_{i+1})`` for a slit with ``c = a``,
     ``d = b`` (eq:gei / eq:sp-gei-para).  Exact SymPy expression.
 
-    Domain: ``a, b > 0``, ``K >= 0``, ``(a + b) sqrt(K) < pi``, ``x`` in ``[-1, 1]``
-    (numbers are checked, symbols are accepted as they are).
+    Domain: ``a, b > 0``, any real ``K`` with ``(a + b) sqrt(K) < pi`` for ``K > 0``, ``x`` in
+    ``[-1, 1]`` (numbers are checked, symbols are accepted as they are).
     """
     P, Q = mobius_PQ(av, bv, Kv)
     return _apply(P, Q, _check_x(xv))
@@ -141,9 +165,10 @@ def mobius_loop(pairs, Kv, xv):
 
     ``pairs`` are the ``(a_i, b_i)`` of C_1..C_4 (with ``c_i = a_i``, ``d_i = b_i``; like
     :func:`sqk_symbolic.loop.loop_function`, any nonempty sequence is accepted and composed
-    with the first pair outermost), ``K >= 0``, ``x = cos(beta_1)`` in ``[-1, 1]``.  Returns
-    the exact expression ``((P+Q)x + (P-Q)) / ((P+Q) + (P-Q)x)``, ``P = prod P_i``,
-    ``Q = prod Q_i``.  Raises ``ValueError`` for an empty sequence or values outside the domain.
+    with the first pair outermost), any real ``K`` (P_i, Q_i as in :func:`mobius_PQ`: cosh^2
+    for K < 0), ``x = cos(beta_1)`` in ``[-1, 1]``.  Returns the exact expression
+    ``((P+Q)x + (P-Q)) / ((P+Q) + (P-Q)x)``, ``P = prod P_i``, ``Q = prod Q_i``.  Raises
+    ``ValueError`` for an empty sequence or values outside the domain.
 
     >>> import sympy as sp
     >>> mobius_loop([(1, 1)] * 4, 1, -1)
@@ -155,14 +180,12 @@ def mobius_loop(pairs, Kv, xv):
         raise ValueError("pairs must be a sequence of (a, b) pairs") from None
     if not pairs:
         raise ValueError("mobius_loop needs at least one (a, b) pair (four for a 3x3 tessellation)")
-    Kv = _check_number("K", Kv, positive=False)
+    Kv = _check_curvature(Kv)
     xv = _check_x(xv)
     P, Q = sp.Integer(1), sp.Integer(1)
     for i, pair in enumerate(pairs, start=1):
-        av, bv = _check_pair(i, pair, Kv)
-        r = sp.sqrt(Kv)
-        P *= sp.cos((av + bv) * r / 2) ** 2
-        Q *= sp.cos((av - bv) * r / 2) ** 2
+        p_i, q_i = _pq(*_check_pair(i, pair, Kv), Kv)
+        P, Q = P * p_i, Q * q_i
     return _apply(P, Q, xv)
 
 

@@ -153,13 +153,27 @@ def _unparsable(text):
     return False
 
 
+#: values no numeric argument takes
+BAD_CONSTANTS = [None, True, False, np.bool_(True), float("nan"), float("inf"), -float("inf"),
+                 np.float64("nan"), np.float32("inf"), 1j, complex(1, 0), np.complex128(1),
+                 mpmath.mpc(1, 1), mpmath.inf, mpmath.nan, sp.nan, sp.oo, -sp.oo, sp.zoo, sp.I,
+                 1 + sp.I, sp.true, sp.Eq(sp.Symbol("y"), 1), [1], (1,), {}, {1: 2}, object(),
+                 np.array([1.0, 2.0]), b"1", Ellipsis, "nan", "inf", "1j", "x", "1 +", "",
+                 "pi/0", "sqrt(-1)", "__import__"]
+#: the formula templates and algebraic tools take any SymPy expression, complex ones included
+#: (the substitution sqrt(K) -> i sqrt(-K) of sqk_symbolic.hyperbolic feeds them i): there
+#: a complex SymPy expression is valid input, NaN and infinities are not
+EXPRESSION_ARGS = ("c1hat_closed_form", "ddg_bracket", "ddg_bracket_cleared", "reduce_poly",
+                   "reduce_expr", "is_zero", "preduce", "trig_to_algebraic", "half_angle",
+                   "sqrt_as_variable", "reduce_to_zero")
+
+
+def _complex_sympy(v):
+    return isinstance(v, sp.Expr) and not v.has(sp.nan, sp.zoo, sp.oo, -sp.oo) and v.has(sp.I)
+
+
 BAD = st.one_of(
-    st.sampled_from([None, True, False, np.bool_(True), float("nan"), float("inf"), -float("inf"),
-                     np.float64("nan"), np.float32("inf"), 1j, complex(1, 0), np.complex128(1),
-                     mpmath.mpc(1, 1), mpmath.inf, mpmath.nan, sp.nan, sp.oo, -sp.oo, sp.zoo, sp.I,
-                     1 + sp.I, sp.true, sp.Eq(sp.Symbol("y"), 1), [1], (1,), {}, {1: 2}, object(),
-                     np.array([1.0, 2.0]), b"1", Ellipsis, "nan", "inf", "1j", "x", "1 +", "",
-                     "pi/0", "sqrt(-1)", "__import__"]),
+    st.sampled_from(BAD_CONSTANTS),
     st.text(max_size=12).filter(_unparsable),
     st.lists(st.integers(), max_size=3),
     st.complex_numbers(allow_nan=True, allow_infinity=True).filter(lambda z: z.imag != 0),
@@ -177,8 +191,23 @@ NUMBER_POSITIONS = [(n, i) for n, i in POSITIONS
 def test_bad_values_raise_value_error(pos, bad):
     name, i = pos
     fn, args = CALLS[name]
+    if name in EXPRESSION_ARGS and _complex_sympy(bad):
+        return
     with pytest.raises(ValueError):
         fn(*_with(args, i, bad))
+
+
+@pytest.mark.parametrize("pos", NUMBER_POSITIONS, ids=lambda p: f"{p[0]}-{p[1]}")
+def test_every_bad_constant_in_every_position(pos):
+    """All of BAD_CONSTANTS in each position, not a sample of them (NaN and infinities of
+    SymPy, -oo among them, once passed a few of these functions)."""
+    name, i = pos
+    fn, args = CALLS[name]
+    for bad in BAD_CONSTANTS:
+        if name in EXPRESSION_ARGS and _complex_sympy(bad):
+            continue
+        with pytest.raises(ValueError):
+            fn(*_with(args, i, bad))
 
 
 @settings(max_examples=40, deadline=None)
