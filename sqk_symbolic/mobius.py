@@ -17,8 +17,8 @@ mapped onto itself by the half-turn about the midpoint ``M`` of the diagonal ``X
 Public functions: :func:`mobius_PQ`, :func:`mobius_map` (one slit) and :func:`mobius_loop`
 (four slits).  They also take K < 0, where ``P = cosh^2((A_h+B_h)/2)``,
 ``Q = cosh^2((A_h-B_h)/2)`` with ``A_h = a sqrt(-K)`` (proved in
-:mod:`sqk_symbolic.hyperbolic_loop`).  The derivations used by ``proofs/mobius.py`` are the cached functions
-``derive_*``.
+:mod:`sqk_symbolic.hyperbolic_loop`).  The derivations used by ``proofs/mobius.py`` are the
+cached functions ``derive_*``.
 
 >>> import sympy as sp
 >>> x = sp.Symbol("x")
@@ -75,15 +75,11 @@ def _sign(v):
     return 1 if v.is_positive else (0 if v.is_zero else (-1 if v.is_negative else _sign30(v)))
 
 
-def _check_number(name, v, *, positive):
-    v = as_sympy(name, v, "(0, pi/sqrt(K))" if positive else "[0, inf)")
-    if v.free_symbols:
-        return v
-    sign = _sign(v)
-    if positive and sign != 1:
+def _check_side(name, v):
+    """A side length: a positive number, or an expression with symbols (accepted as it is)."""
+    v = as_sympy(name, v, "(0, pi/sqrt(K)) on the sphere, (0, inf) for K <= 0")
+    if not v.free_symbols and _sign(v) != 1:
         raise ValueError(f"{name} must be > 0, got {v}")
-    if not positive and sign < 0:
-        raise ValueError(f"{name} must be >= 0, got {v}")
     return v
 
 
@@ -92,8 +88,8 @@ def _check_pair(i, pair, Kv):
         av, bv = pair
     except (TypeError, ValueError):
         raise ValueError(f"slit {i}: expected a pair (a, b) of side lengths, got {pair!r}") from None
-    av = _check_number(f"a_{i}", av, positive=True)
-    bv = _check_number(f"b_{i}", bv, positive=True)
+    av = _check_side(f"a_{i}", av)
+    bv = _check_side(f"b_{i}", bv)
     if not (av.free_symbols or bv.free_symbols or Kv.free_symbols) and _sign(Kv) > 0:
         # on the sphere the whole slit F2 F1 is a minor arc: (a + b) sqrt(K) < pi (then P > 0)
         if not bool(((av + bv) * sp.sqrt(Kv) - sp.pi).evalf(30) < 0):
