@@ -316,16 +316,26 @@ def test_hemisphere_design_fig_s9():
     assert bistability(res.tess, math.cos(0.7 * math.pi))["bistable"]
 
 
+#: 5 x 5, s = 0.465 pi, omega* = 0.6 pi: the reduced dome, where design() alone does not start
+DOME_5 = dict(M=5, N=5, side=0.465 * math.pi, K=1, kb=0.5)
+
+
+@pytest.mark.slow
+def test_design_alone_does_not_start_the_reduced_dome():
+    """design() alone leaves the feasible domain of the relaxed tessellation (about 2 min to
+    fail: the reason the continuation below exists)."""
+    t = Tessellation.square(**DOME_5)
+    with pytest.raises(DesignError):
+        t.design(math.cos(0.6 * math.pi))
+
+
 def test_start_by_continuation_in_the_side():
-    """5 x 5, s = 0.465 pi, omega* = 0.6 pi: design() alone leaves the feasible domain of the
-    relaxed tessellation; the continuation in the side finds a start that the package's
-    kinematics confirms (every hinge closed at omega*), with every void convex."""
+    """The reduced dome (DOME_5): the continuation in the side finds a start that the
+    package's kinematics confirms (every hinge closed at omega*), with every void convex."""
     from numeric.patterns.shape_start import compatible_start
 
-    t = Tessellation.square(5, 5, 0.465 * math.pi, 1, kb=0.5)
+    t = Tessellation.square(**DOME_5)
     c = math.cos(0.6 * math.pi)
-    with pytest.raises(DesignError):
-        t.design(c)
     s = compatible_start(t, c)
     cfg = deploy(s, c)
     assert cfg.max_residual < 1e-10
