@@ -23,15 +23,9 @@ def _exact(pairs):
             for a, b in pairs]
 
 
-def test_loop_case_is_proved_and_fails_when_p_and_q_are_swapped(monkeypatch):
+def test_loop_case_is_proved():
+    # its mutant (P_i and Q_i swapped) is in proofs.mutants, run by tests/proofs/test_mutants.py
     assert HL.loop_case().status == "proved", HL.loop_case().lines
-    HL.loop_case.cache_clear()
-    orig = HL.half_argument_pq
-    monkeypatch.setattr(HL, "half_argument_pq", lambda: orig()[::-1])
-    try:
-        assert HL.loop_case().status == "failed"
-    finally:
-        HL.loop_case.cache_clear()
 
 
 @pytest.mark.parametrize("K", [Fr(-1), Fr(-1, 4), Fr(-3)])
